@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(srcs)
+  add_executable(bodyskel_bench ${srcs})
+  target_link_libraries(bodyskel_bench PRIVATE bodyskel_pipeline bodyskel_datasets_gen benchmark::benchmark benchmark::benchmark_main)
+endif()
