@@ -5,12 +5,14 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <queue>
@@ -252,70 +254,50 @@ EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep) {
   if (!keep.empty() && keep.size() != n)
     throw Error("mesh_edge_graph: keep mask has " + std::to_string(keep.size()) + " entries, the mesh " +
                 std::to_string(n) + " vertices (one flag per vertex, or empty for all)");
-  const size_t m = mesh.triangles.size();
-  auto for_edges = [&](const Tri& f, auto&& fn) {
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = f[k], b = f[(k + 1) % 3];
-      if (a != b && (keep.empty() || (keep[a] && keep[b]))) fn(a, b);
-    }
-  };
-  using Range = tbb::blocked_range<size_t>;
-
-  // Pass 1: directed entries per vertex (duplicates included), counted into begin[v + 1].
-  std::vector<uint32_t> begin(n + 1, 0);
-  std::atomic<bool> out_of_range{false};
-  tbb::parallel_for(Range(0, m, 4096), [&](const Range& r) {
-    for (size_t t = r.begin(); t != r.end(); ++t) {
-      const Tri& f = mesh.triangles[t];
-      if (f[0] >= n || f[1] >= n || f[2] >= n) {
-        out_of_range.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      for_edges(f, [&](uint32_t a, uint32_t b) {
-        std::atomic_ref<uint32_t>(begin[a + 1]).fetch_add(1, std::memory_order_relaxed);
-        std::atomic_ref<uint32_t>(begin[b + 1]).fetch_add(1, std::memory_order_relaxed);
-      });
-    }
-  });
+  const bool out_of_range = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, mesh.triangles.size(), 8192), false,
+      [&](const tbb::blocked_range<size_t>& r, bool bad) {
+        for (size_t t = r.begin(); t != r.end() && !bad; ++t) {
+          const Tri& f = mesh.triangles[t];
+          bad = f[0] >= n || f[1] >= n || f[2] >= n;
+        }
+        return bad;
+      },
+      std::logical_or<>());
   if (out_of_range)
     throw Error("mesh_edge_graph: a triangle index is >= the vertex count (" + std::to_string(n) +
                 "); the mesh is corrupt");
-  std::partial_sum(begin.begin(), begin.end(), begin.begin());
 
-  // Pass 2: scatter, then sort and dedupe each row in place.
-  std::vector<uint32_t> raw(begin[n]);
-  std::vector<uint32_t> fill(begin.begin(), begin.end() - 1);
-  tbb::parallel_for(Range(0, m, 4096), [&](const Range& r) {
-    for (size_t t = r.begin(); t != r.end(); ++t)
-      for_edges(mesh.triangles[t], [&](uint32_t a, uint32_t b) {
-        raw[std::atomic_ref<uint32_t>(fill[a]).fetch_add(1, std::memory_order_relaxed)] = b;
-        raw[std::atomic_ref<uint32_t>(fill[b]).fetch_add(1, std::memory_order_relaxed)] = a;
-      });
-  });
-  std::vector<uint32_t>& degree = fill;  // reused: unique neighbours per row
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 1024), [&](const tbb::blocked_range<uint32_t>& r) {
+  // Sorted unique neighbours; what is left is dropping self-loops (degenerate
+  // triangles) and edges to dropped vertices, and the lengths.
+  Csr adj = vertex_adjacency(mesh);
+  auto kept = [&](uint32_t v, uint32_t u) { return u != v && (keep.empty() || (keep[v] && keep[u])); };
+  std::vector<uint32_t> degree(n);
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t v = r.begin(); v != r.end(); ++v) {
-      auto lo = raw.begin() + begin[v], hi = raw.begin() + begin[v + 1];
-      std::sort(lo, hi);
-      degree[v] = static_cast<uint32_t>(std::unique(lo, hi) - lo);
+      const auto row = adj.row(v);
+      degree[v] = static_cast<uint32_t>(std::count_if(row.begin(), row.end(), [&](uint32_t u) { return kept(v, u); }));
     }
   });
-
-  // Pass 3: compact into the final CSR with weights.
   EdgeGraph g;
   g.offsets.assign(n + 1, 0);
-  for (uint32_t v = 0; v < n; ++v) g.offsets[v + 1] = g.offsets[v] + degree[v];
-  g.targets.resize(g.offsets[n]);
-  g.weights.resize(g.offsets[n]);
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 1024), [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t v = r.begin(); v != r.end(); ++v) {
-      const Vec3& p = mesh.positions[v];
-      for (uint32_t i = 0; i < degree[v]; ++i) {
-        const uint32_t u = raw[begin[v] + i];
-        g.targets[g.offsets[v] + i] = u;
-        g.weights[g.offsets[v] + i] = (mesh.positions[u] - p).norm();
+  std::partial_sum(degree.begin(), degree.end(), g.offsets.begin() + 1);
+  if (g.offsets[n] == adj.targets.size()) {
+    g.targets = std::move(adj.targets);  // nothing dropped: rows are already final
+  } else {
+    g.targets.resize(g.offsets[n]);
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
+      for (uint32_t v = r.begin(); v != r.end(); ++v) {
+        const auto row = adj.row(v);
+        std::copy_if(row.begin(), row.end(), g.targets.begin() + g.offsets[v], [&](uint32_t u) { return kept(v, u); });
       }
-    }
+    });
+  }
+  g.weights.resize(g.offsets[n]);
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
+    for (uint32_t v = r.begin(); v != r.end(); ++v)
+      for (uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
+        g.weights[e] = (mesh.positions[g.targets[e]] - mesh.positions[v]).norm();
   });
   return g;
 }
