@@ -1,0 +1,58 @@
+// Joint placement (paper 3.3): 21 named joints from the curve skeleton and the
+// segmentation, then the embedding refinement that keeps every bone inside the body.
+//
+//  - end joints: head_top = the torso's end point; hand and foot from the limb chains;
+//  - from the segmentation: shoulder = upper end of the arm chain, hip (upper leg) =
+//    upper end of the leg chain, pelvis between the hips, chest on the torso chain at
+//    the shoulders' height (paper 3.3.1 (1)-(2));
+//  - from the cross-section profile: wrist, ankle and neck where the isoline perimeter
+//    has its sharpest narrowing in the window where anatomy puts them (3.3.1 (3));
+//  - elbow and knee from proportions (eq. 6, published segment ratios), moved to the
+//    chain's bend when the limb is bent (3.3.1 (4));
+//  - refinement (3.3.2): a joint whose bone leaves the body moves along its chain until
+//    none does.
+// All in the canonical frame (algo/orientation.h).
+#pragma once
+
+#include "algo/curve_skeleton.h"
+#include "algo/segmentation.h"
+#include "core/mesh.h"
+#include "core/skeleton_types.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bodyskel {
+
+class InsideTest;
+
+struct JointOptions {
+  // Elbow along shoulder -> wrist and knee along hip -> ankle (eq. 6). Winter's segment
+  // lengths (upper arm 0.186 H, forearm 0.146 H; thigh 0.245 H, shank 0.246 H) give
+  // 0.56 and 0.50.
+  float elbow_fraction = 0.56f;
+  float knee_fraction = 0.50f;
+  // Head joint between neck and head top (MakeHuman and Mixamo rigs put the skull base
+  // at about 0.35-0.4 of the way).
+  float head_fraction = 0.38f;
+  // Manual assists (fractions of stature above the floor), paper 3.3.1 (5).
+  std::optional<float> hip_height;
+  // Bone samples tested against the surface in the refinement.
+  int bone_samples = 12;
+  // Refinement moves a joint at most this many nodes along its chain.
+  int max_refine_steps = 12;
+};
+
+struct JointResult {
+  JointPositions joints;  // canonical frame
+  std::vector<std::string> warnings;
+  int refined_joints = 0;  // joints moved by the embedding refinement
+  int bones_outside = 0;   // bones still leaving the body after refinement
+};
+
+// `inside` may be null: the refinement is then skipped.
+JointResult place_joints(const Mesh& canonical, float stature, const Segmentation& seg, const CurveSkeleton& sk,
+                         const InsideTest* inside, const JointOptions& options = {});
+
+}  // namespace bodyskel

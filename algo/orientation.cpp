@@ -1,0 +1,214 @@
+#include "algo/orientation.h"
+
+#include "core/error.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+namespace bodyskel {
+
+namespace {
+
+// Enough points to see the gross shape; dense scans are subsampled with a fixed stride.
+constexpr size_t kMaxSamples = 40000;
+
+std::vector<Vec3> sample_points(const Mesh& mesh) {
+  const size_t n = mesh.positions.size();
+  const size_t stride = std::max<size_t>(1, n / kMaxSamples);
+  std::vector<Vec3> out;
+  out.reserve(n / stride + 1);
+  for (size_t i = 0; i < n; i += stride) out.push_back(mesh.positions[i]);
+  return out;
+}
+
+// Intersection over union of the occupancy grid of `points` (in the frame of the three
+// axes) with its mirror image across the plane axes[0] = median. High for the sagittal
+// plane of a body, low across its height.
+double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
+  std::vector<float> c0(points.size());
+  Aabb box;
+  std::vector<Vec3> local(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    local[i] = Vec3(axes[0].dot(points[i]), axes[1].dot(points[i]), axes[2].dot(points[i]));
+    c0[i] = local[i].x();
+    box.extend(local[i]);
+  }
+  auto mid = c0.begin() + c0.size() / 2;
+  std::nth_element(c0.begin(), mid, c0.end());
+  const float plane = *mid;
+  // Cubic cells sized by the largest extent, grid centred on the mirror plane.
+  const float size = box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
+  const float half_width = std::max(plane - box.lo.x(), box.hi.x() - plane);
+  const int nx = 2 * static_cast<int>(std::ceil(half_width / size)) + 1;
+  const int ny = static_cast<int>(box.extent().y() / size) + 1;
+  const int nz = static_cast<int>(box.extent().z() / size) + 1;
+  std::vector<uint8_t> grid(static_cast<size_t>(nx) * ny * nz, 0);
+  auto index = [&](int ix, int iy, int iz) { return (static_cast<size_t>(iz) * ny + iy) * nx + ix; };
+  for (const Vec3& p : local) {
+    int ix = static_cast<int>(std::floor((p.x() - plane) / size + 0.5f)) + nx / 2;
+    int iy = static_cast<int>((p.y() - box.lo.y()) / size);
+    int iz = static_cast<int>((p.z() - box.lo.z()) / size);
+    grid[index(std::clamp(ix, 0, nx - 1), std::min(iy, ny - 1), std::min(iz, nz - 1))] = 1;
+  }
+  size_t both = 0, any = 0;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int ix = 0; ix < nx; ++ix) {
+        uint8_t a = grid[index(ix, iy, iz)], b = grid[index(nx - 1 - ix, iy, iz)];
+        both += a & b;
+        any += a | b;
+      }
+  return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
+}
+
+// Connected pieces of the mesh restricted to vertices with `in_band`, ignoring crumbs
+// under 5 % of the band's vertices (specks, a stray fold).
+int band_pieces(const Mesh& mesh, const std::vector<uint8_t>& in_band) {
+  std::vector<uint32_t> parent(mesh.positions.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const Tri& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (in_band[a] && in_band[b]) parent[find(a)] = find(b);
+    }
+  std::vector<uint32_t> size(mesh.positions.size(), 0);
+  uint32_t total = 0;
+  for (uint32_t v = 0; v < in_band.size(); ++v)
+    if (in_band[v]) ++size[find(v)], ++total;
+  int pieces = 0;
+  for (uint32_t s : size)
+    if (s > 0 && s >= total / 20) ++pieces;
+  return pieces;
+}
+
+Vec3 band_centroid(const std::vector<Vec3>& pts, const Vec3& up, float lo, float hi) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (const Vec3& p : pts) {
+    float h = up.dot(p);
+    if (h >= lo && h <= hi) sum += p, ++n;
+  }
+  return n ? Vec3(sum / static_cast<float>(n)) : Vec3(Vec3::Zero());
+}
+
+SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const OrientationOptions& opt,
+                     std::string& source) {
+  const Aabb box = bounds(mesh);
+  const Vec3 ext = box.extent();
+  std::array<int, 3> order = {0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] > ext[b]; });
+  int up = order[0];
+  // Arm span is about the stature, so a T-pose can be as wide as tall: then the up axis is
+  // the one across which the body is not mirror-symmetric.
+  if (ext[order[0]] < 1.15f * ext[order[1]]) {
+    auto axis = [](int i) { return Vec3(Vec3::Unit(i)); };
+    double sym0 = mirror_symmetry(pts, {axis(order[0]), axis(order[1]), axis(order[2])}, opt.symmetry_grid);
+    double sym1 = mirror_symmetry(pts, {axis(order[1]), axis(order[0]), axis(order[2])}, opt.symmetry_grid);
+    up = sym0 > sym1 ? order[1] : order[0];
+  }
+  // Sign: two feet at the bottom, one head at the top.
+  const float lo = box.lo[up], hi = box.hi[up], band = 0.03f * (hi - lo);
+  std::vector<uint8_t> low(mesh.positions.size()), high(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    low[v] = mesh.positions[v][up] <= lo + band;
+    high[v] = mesh.positions[v][up] >= hi - band;
+  }
+  const int low_pieces = band_pieces(mesh, low), high_pieces = band_pieces(mesh, high);
+  source = "geometry";
+  if (low_pieces != high_pieces && (low_pieces == 2 || high_pieces == 2))
+    return SignedAxis{static_cast<Axis>(up), low_pieces == 2 ? 1 : -1};
+  if (mesh.meta.declared_up && static_cast<int>(mesh.meta.declared_up->axis) == up) {
+    source = "file";
+    return *mesh.meta.declared_up;
+  }
+  // Last resort: torso, arms and head put more of the surface above mid-height than below.
+  double mean = 0;
+  for (const Vec3& p : pts) mean += p[up];
+  mean /= static_cast<double>(std::max<size_t>(1, pts.size()));
+  return SignedAxis{static_cast<Axis>(up), mean >= 0.5 * (lo + hi) ? 1 : -1};
+}
+
+// Normal of the body's mirror plane: the horizontal direction of best mirror symmetry.
+Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
+  Vec3 u = up.unitOrthogonal(), v = up.cross(u);
+  auto score = [&](double angle) {
+    Vec3 n = static_cast<float>(std::cos(angle)) * u + static_cast<float>(std::sin(angle)) * v;
+    return mirror_symmetry(pts, {n, up.cross(n), up}, cells);
+  };
+  constexpr int kCoarse = 60;  // 3 degree steps over half a turn
+  std::vector<double> coarse(kCoarse);
+  tbb::parallel_for(0, kCoarse, [&](int i) { coarse[i] = score(M_PI * i / kCoarse); });
+  int best = static_cast<int>(std::max_element(coarse.begin(), coarse.end()) - coarse.begin());
+  double best_angle = M_PI * best / kCoarse, best_score = coarse[best];
+  for (int k = -5; k <= 5; ++k) {  // refine to half a degree
+    double a = M_PI * best / kCoarse + k * (M_PI / 360.0);
+    double s = score(a);
+    if (s > best_score) best_score = s, best_angle = a;
+  }
+  return static_cast<float>(std::cos(best_angle)) * u + static_cast<float>(std::sin(best_angle)) * v;
+}
+
+}  // namespace
+
+BodyFrame find_body_frame(const Mesh& mesh, const OrientationOptions& opt) {
+  if (mesh.positions.empty() || mesh.triangles.empty())
+    throw NotHumanoidError("orientation", "the mesh has no triangles");
+  const std::vector<Vec3> pts = sample_points(mesh);
+  BodyFrame frame;
+  if (opt.up) {
+    frame.up = *opt.up;
+    frame.up_source = "override";
+  } else {
+    frame.up = detect_up(mesh, pts, opt, frame.up_source);
+  }
+  const Vec3 up = frame.up.vector();
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const Vec3& p : mesh.positions) lo = std::min(lo, up.dot(p)), hi = std::max(hi, up.dot(p));
+  frame.stature = hi - lo;
+  if (!(frame.stature > 0)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
+
+  Vec3 forward;
+  if (opt.forward) {
+    forward = *opt.forward - opt.forward->dot(up) * up;
+    if (forward.norm() < 1e-6f)
+      throw NotHumanoidError("orientation", "the forward override is parallel to the up axis");
+    frame.forward_source = "override";
+  } else {
+    const Vec3 lateral = detect_lateral(pts, up, opt.symmetry_grid);
+    forward = up.cross(lateral);
+    // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
+    const float h = frame.stature;
+    const Vec3 feet = band_centroid(pts, up, lo, lo + 0.04f * h);
+    const Vec3 shins = band_centroid(pts, up, lo + 0.07f * h, lo + 0.12f * h);
+    if ((feet - shins).dot(forward) < 0) forward = -forward;
+    frame.forward_source = "feet";
+  }
+  frame.forward = forward.normalized();
+  frame.left = up.cross(frame.forward);
+  frame.rotation.row(0) = -frame.left.transpose();
+  frame.rotation.row(1) = frame.forward.transpose();
+  frame.rotation.row(2) = up.transpose();
+  frame.floor = lo;
+  return frame;
+}
+
+Mesh canonical_copy(const Mesh& mesh, const BodyFrame& frame) {
+  Mesh out;
+  out.triangles = mesh.triangles;
+  out.meta = mesh.meta;
+  out.positions.resize(mesh.positions.size());
+  tbb::parallel_for(size_t(0), mesh.positions.size(),
+                    [&](size_t i) { out.positions[i] = frame.to_canonical(mesh.positions[i]); });
+  return out;
+}
+
+}  // namespace bodyskel

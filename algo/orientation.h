@@ -1,0 +1,57 @@
+// Orientation: which way is up, which way the body faces, and so where its anatomical
+// left is — for any input frame and units.
+//
+// The method works in a canonical frame: +x = the character's anatomical right,
+// +y = forward (the facing direction), +z = up; a right-handed rotation of the input.
+// Everything is measured relative to the stature (the body's extent along up), never
+// in absolute units.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+
+namespace bodyskel {
+
+struct OrientationOptions {
+  // Force the up axis (input coordinates) instead of detecting it. Default: detect.
+  std::optional<SignedAxis> up;
+  // Force the facing direction (input coordinates; projected onto the plane normal to
+  // up). Default: detect from the feet, which point forward.
+  std::optional<Vec3> forward;
+  // Grid cells per side of the occupancy grid used for the mirror-symmetry search. The
+  // search only needs the gross shape; 40 cells resolve limbs of a body at 2.5 % of its
+  // height. Default 40.
+  int symmetry_grid = 40;
+};
+
+struct BodyFrame {
+  // Rows: anatomical right, forward, up, as unit vectors in input coordinates. So
+  // canonical = rotation * input and input = rotation.transpose() * canonical.
+  Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();
+  SignedAxis up;          // the input axis closest to up
+  Vec3 forward;           // input coordinates, unit
+  Vec3 left;              // anatomical left, input coordinates, unit (= up x forward)
+  float stature = 0.0f;   // extent along up, input units
+  float floor = 0.0f;     // lowest canonical z
+  std::string up_source;       // "override", "geometry", "file"
+  std::string forward_source;  // "override", "feet"
+
+  Vec3 to_canonical(const Vec3& p) const { return rotation * p; }
+  Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c; }
+  // Height above the floor as a fraction of stature.
+  float relative_height(const Vec3& canonical) const { return (canonical.z() - floor) / stature; }
+};
+
+// Finds the body frame. Throws NotHumanoidError("orientation", ...) for a mesh that has
+// no clear up axis (e.g. a sphere or a cube).
+BodyFrame find_body_frame(const Mesh& mesh, const OrientationOptions& options = {});
+
+// The mesh with every position moved to canonical coordinates (same triangles, same
+// vertex order). Parallel.
+Mesh canonical_copy(const Mesh& mesh, const BodyFrame& frame);
+
+}  // namespace bodyskel

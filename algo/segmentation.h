@@ -1,0 +1,85 @@
+// Space segmentation (paper 3.1): slice the body, read its topology from the
+// cross-sections, and label every vertex torso / left arm / right arm / left leg /
+// right leg; find the end points (hand tips, foot tips, head top).
+//
+// Works on the canonical mesh (algo/orientation.h: +x anatomical right, +y forward,
+// +z up). Horizontal slices are swept bottom-up (algo/cross_sections.h): the two
+// components born at the floor are the legs, the plane where they merge is the crotch;
+// components born higher up that merge into the trunk above the crotch are the arms,
+// and their merge planes the armpits — this covers A-pose (hands above the crotch) and
+// arms hanging (hands below it) alike. In a T-pose horizontal planes cannot cut an arm
+// off, so an arm not found that way is found by a lateral sweep from its side of the
+// body inward: the hand is born first, and the plane where it merges with the trunk is
+// the shoulder boundary.
+//
+// A skirt or long coat hides the crotch (the legs merge far too low, inside the
+// garment's loop): the slices are read again with outer loops dropped (the inner body
+// shell); failing that, the manual hip height is used, and failing that, a height from
+// body proportions, with a warning.
+#pragma once
+
+#include "algo/cross_sections.h"
+#include "algo/level_sets.h"
+#include "core/mesh.h"
+#include "core/skeleton_types.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bodyskel {
+
+struct SegmentationOptions {
+  // Horizontal slicing planes over the stature (paper: 100). Default 100: the loop-count
+  // profile needs planes closer than a wrist is thick (~3 % of stature); 100 planes
+  // put 3 planes across it.
+  uint32_t planes = 100;
+  // Planes across the body's width for the lateral (T-pose) sweep of each side.
+  uint32_t lateral_planes = 100;
+  CrossSectionOptions sections;
+  // A component that lives (birth to merge) for less than this fraction of stature is
+  // noise: a finger, the nose, a fold. Default 0.03.
+  float min_persistence = 0.03f;
+  // An arm reaches at least this far (fraction of stature) from its tip to the armpit.
+  float min_arm_length = 0.08f;
+  // Crotch heights outside this range (fractions of stature above the floor) mean the
+  // legs were not seen separating (skirt, coat) or the shape is no standing body.
+  float min_crotch = 0.25f, max_crotch = 0.7f;
+  // Manual assist (paper 3.3.1 (5)): the hip height as a fraction of stature above the
+  // floor. Used when the legs cannot be separated by the slices.
+  std::optional<float> hip_height;
+  // Crotch height from proportions when nothing else works (fraction of stature).
+  float proportional_crotch = 0.46f;
+};
+
+enum class ArmMethod : uint8_t { Vertical, Lateral };
+
+struct SlicePlaneStats {
+  float height = 0;  // canonical z
+  int loops = 0;     // loops of the plane
+  int regions = 0;   // kept regions (the count of paper 3.1.3)
+  std::vector<float> region_areas;
+};
+
+struct Segmentation {
+  std::vector<uint8_t> vertex_part;  // Part per vertex; kNoPart where nothing claims it
+  // End points (vertex indices): hand tips and foot tips indexed [0] = left, [1] = right.
+  uint32_t hand_tip[2] = {0, 0};
+  uint32_t foot_tip[2] = {0, 0};
+  uint32_t head_top = 0;
+  // Critical heights (canonical z).
+  float crotch_z = 0;
+  float armpit_z[2] = {0, 0};          // left, right (vertical arms)
+  float shoulder_boundary_x[2] = {0, 0};  // left, right (lateral arms), canonical x
+  ArmMethod arm_method[2] = {ArmMethod::Vertical, ArmMethod::Vertical};
+  std::string crotch_source;  // "slices", "inner shell", "hip height", "proportions"
+  std::vector<std::string> warnings;
+  std::vector<SlicePlaneStats> profile;
+};
+
+// Throws NotHumanoidError("segmentation", ...) when the slices do not show a standing
+// humanoid (no two legs, no two arms) and no assist resolves it.
+Segmentation segment_body(const Mesh& canonical, float stature, const LevelSetEngine& engine,
+                          const SegmentationOptions& options = {});
+
+}  // namespace bodyskel
