@@ -58,8 +58,12 @@ bodyskel_module(core DEPS Eigen3::Eigen TBB::tbb)
 bodyskel_module(io DEPS bodyskel_core OpenMeshCore pugixml::pugixml TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 bodyskel_module(host DEPS bodyskel_core OpenCL::OpenCL)
 add_dependencies(bodyskel_host bodyskel_kernel_sources)
-target_include_directories(bodyskel_host INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(bodyskel_host INTERFACE CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
+target_include_directories(bodyskel_host PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# OpenCL 1.2 API (PoCL and most drivers); the C++ bindings throw cl::Error, which host/
+# turns into BackendError. Public, so every includer of opencl.hpp sees the same setup.
+target_compile_definitions(bodyskel_host PUBLIC CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
+# The TBB twin of the level-set kernels must round exactly like them: no FMA contraction.
+set_source_files_properties(algo/level_sets.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 bodyskel_module(algo DEPS bodyskel_core bodyskel_host)
 bodyskel_module(export DEPS bodyskel_core bodyskel_algo bodyskel_io pugixml::pugixml TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 bodyskel_module(datasets_gen DEPS bodyskel_core bodyskel_io)

@@ -1,0 +1,175 @@
+// Built with -ffp-contract=off (CMakeLists.txt): the twin and the reference must round
+// s = dot(p, d), v_k and the edge points exactly like the OpenCL kernels.
+#include "algo/level_sets.h"
+
+#include "core/error.h"
+#include "host/level_set_plan.h"
+#include "host/opencl_level_sets.h"
+#include "kernels/level_set_triangle.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ranges>
+
+namespace bodyskel {
+
+LevelSetEngine::~LevelSetEngine() = default;
+
+namespace {
+
+namespace lk = level_set_kernel;
+
+lk::bs_query kernel_query(const LevelSetPlan& plan) {
+  const LevelSetQuery& q = plan.query;
+  lk::bs_query k{};
+  k.positions = q.mesh->position_data();
+  k.indices = q.mesh->index_data();
+  k.field = q.use_field ? q.field.data() : nullptr;
+  k.subset = plan.subset().empty() ? nullptr : plan.subset().data();
+  k.items = plan.items;
+  k.chunk = plan.chunk;
+  k.levels = q.spacing.count;
+  k.stride = plan.stride;
+  k.dx = q.direction.x();
+  k.dy = q.direction.y();
+  k.dz = q.direction.z();
+  k.first = q.spacing.first;
+  k.step = q.spacing.step;
+  return k;
+}
+
+// The three passes of kernels/level_set_triangle.h, chunks spread over TBB's threads.
+class TbbLevelSets final : public LevelSetEngine {
+ public:
+  LevelSets compute(const LevelSetQuery& query) const override {
+    const LevelSetPlan plan = plan_level_sets(query);
+    if (plan.chunks == 0) return empty_level_sets(query.spacing);
+    const lk::bs_query kq = kernel_query(plan);
+    const uint32_t stride = plan.stride;
+    std::vector<uint32_t> table(plan.table_entries());
+    const auto each_chunk = [&](auto pass) {
+      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, plan.chunks, 1),
+                        [&](const tbb::blocked_range<uint32_t>& r) {
+                          for (uint32_t c = r.begin(); c != r.end(); ++c)
+                            pass(c, table.data() + size_t(c) * stride);
+                        });
+    };
+    each_chunk([&](uint32_t c, uint32_t* row) { lk::bs_count_chunk(&kq, c, row); });
+
+    std::vector<uint32_t> totals(query.spacing.count);
+    tbb::parallel_for(uint32_t(0), query.spacing.count, [&](uint32_t k) {
+      totals[k] = lk::bs_scan_level(k, plan.chunks, stride, table.data());
+    });
+    LevelSets out;
+    set_level_offsets(query.spacing, totals, out);
+    out.segments.resize(out.level_offsets.back());
+    if (out.segments.empty()) return out;
+    each_chunk([&](uint32_t c, uint32_t* row) {
+      lk::bs_write_chunk(&kq, c, row, out.level_offsets.data(), out.segments.data());
+    });
+    return out;
+  }
+  Backend backend() const override { return Backend::Tbb; }
+  std::string name() const override { return "tbb"; }
+};
+
+class OpenClEngine final : public LevelSetEngine {
+ public:
+  LevelSets compute(const LevelSetQuery& query) const override { return impl_.compute(query); }
+  Backend backend() const override { return Backend::OpenCL; }
+  std::string name() const override { return impl_.name(); }
+
+ private:
+  OpenClLevelSets impl_;
+};
+
+}  // namespace
+
+std::unique_ptr<LevelSetEngine> make_tbb_level_sets() { return std::make_unique<TbbLevelSets>(); }
+
+std::unique_ptr<LevelSetEngine> make_opencl_level_sets() {
+  return std::make_unique<OpenClEngine>();
+}
+
+std::unique_ptr<LevelSetEngine> make_level_set_engine(
+    Backend preferred, const std::function<void(const std::string&)>& notice) {
+  if (preferred == Backend::OpenCL) {
+    try {
+      return make_opencl_level_sets();
+    } catch (const BackendError& e) {
+      if (notice) {
+        const std::string why = e.what();
+        notice("OpenCL unavailable, using the TBB backend: " + why.substr(0, why.find('\n')));
+      }
+    }
+  }
+  return make_tbb_level_sets();
+}
+
+// Written from the contract in core/level_sets.h alone, not from the shared kernel code,
+// so that the tests check that code against the words.
+LevelSets reference_level_sets(const LevelSetQuery& q) {
+  const LevelSetPlan plan = plan_level_sets(q);
+  if (plan.chunks == 0) return empty_level_sets(q.spacing);
+  const Mesh& mesh = *q.mesh;
+  std::vector<float> s(mesh.vertex_count());
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Vec3& p = mesh.positions[v];
+    s[v] = q.use_field ? q.field[v]
+                       : (p.x() * q.direction.x() + p.y() * q.direction.y()) +
+                             p.z() * q.direction.z();
+  }
+  std::vector<std::vector<LevelSegment>> per_level(q.spacing.count);
+  for (uint32_t item = 0; item < plan.items; ++item) {
+    const uint32_t t = plan.subset().empty() ? item : plan.subset()[item];
+    const Tri& tri = mesh.triangles[t];
+    const std::array<float, 3> ts = {s[tri[0]], s[tri[1]], s[tri[2]]};
+    if (!(std::isfinite(ts[0]) && std::isfinite(ts[1]) && std::isfinite(ts[2]))) continue;
+    const float lo = std::min({ts[0], ts[1], ts[2]});
+    const float hi = std::max({ts[0], ts[1], ts[2]});
+    // v_k does not decrease with k, so the levels with lo < v_k <= hi are a range.
+    const auto levels = std::views::iota(uint32_t(0), q.spacing.count);
+    const uint32_t first = *std::ranges::partition_point(
+        levels, [&](uint32_t k) { return q.spacing.value(k) <= lo; });
+    const uint32_t last = *std::ranges::partition_point(
+        levels, [&](uint32_t k) { return q.spacing.value(k) <= hi; });
+    for (uint32_t k = first; k < last; ++k) {
+      const float v = q.spacing.value(k);
+      // Corner c is above iff s >= v; winding edge (c, c+1) crosses when exactly one end
+      // is above. The segment starts on the crossing edge that goes above -> below.
+      LevelSegment seg;
+      seg.level = k;
+      seg.triangle = t;
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t i = tri[c], j = tri[(c + 1) % 3];
+        const bool above_i = s[i] >= v, above_j = s[j] >= v;
+        if (above_i == above_j) continue;
+        const uint32_t a = std::min(i, j), b = std::max(i, j);
+        const float f = (v - s[a]) / (s[b] - s[a]);
+        const Vec3 p = mesh.positions[a] + f * (mesh.positions[b] - mesh.positions[a]);
+        if (above_i) {
+          seg.a = p;
+          seg.edge_a = edge_key(a, b);
+        } else {
+          seg.b = p;
+          seg.edge_b = edge_key(a, b);
+        }
+      }
+      per_level[k].push_back(seg);
+    }
+  }
+  std::vector<uint32_t> totals(q.spacing.count);
+  for (uint32_t k = 0; k < q.spacing.count; ++k)
+    totals[k] = static_cast<uint32_t>(per_level[k].size());
+  LevelSets out;
+  set_level_offsets(q.spacing, totals, out);
+  out.segments.reserve(out.level_offsets.back());
+  for (const auto& level : per_level) out.segments.insert(out.segments.end(), level.begin(), level.end());
+  return out;
+}
+
+}  // namespace bodyskel

@@ -1,0 +1,117 @@
+#include "host/opencl_level_sets.h"
+
+#include "core/error.h"
+#include "host/level_set_plan.h"
+
+#include <vector>
+
+namespace bodyskel {
+
+namespace {
+
+// The buffers of one compute() call. Read-only inputs wrap the caller's memory, which
+// the kernels never write (the const_casts are for the OpenCL signature only).
+template <typename T>
+cl::Buffer wrap(const cl::Context& ctx, cl_mem_flags access, const T* data, size_t count) {
+  return cl::Buffer(ctx, access | CL_MEM_USE_HOST_PTR, count * sizeof(T),
+                    const_cast<T*>(data));
+}
+
+// The leading BS_QUERY_PARAMS arguments of level_sets_count / level_sets_write; returns
+// the next argument index.
+cl_uint set_query_args(cl::Kernel& k, const LevelSetPlan& plan, const cl::Buffer& positions,
+                       const cl::Buffer& indices, const cl::Buffer* field,
+                       const cl::Buffer* subset) {
+  const LevelSetQuery& q = plan.query;
+  cl_uint i = 0;
+  k.setArg(i++, positions);
+  k.setArg(i++, indices);
+  // A null buffer argument reads as a null pointer in the kernel.
+  if (field) k.setArg(i++, *field); else k.setArg(i++, sizeof(cl_mem), nullptr);
+  if (subset) k.setArg(i++, *subset); else k.setArg(i++, sizeof(cl_mem), nullptr);
+  k.setArg(i++, cl_uint(plan.items));
+  k.setArg(i++, cl_uint(plan.chunk));
+  k.setArg(i++, cl_uint(q.spacing.count));
+  k.setArg(i++, q.direction.x());
+  k.setArg(i++, q.direction.y());
+  k.setArg(i++, q.direction.z());
+  k.setArg(i++, q.spacing.first);
+  k.setArg(i++, q.spacing.step);
+  return i;
+}
+
+}  // namespace
+
+OpenClLevelSets::OpenClLevelSets(std::shared_ptr<const OpenClContext> context)
+    : context_(std::move(context)) {}
+
+std::string OpenClLevelSets::name() const { return "opencl: " + context_->description(); }
+
+LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
+  const LevelSetPlan plan = plan_level_sets(query);
+  if (plan.chunks == 0) return empty_level_sets(query.spacing);
+  const Mesh& mesh = *query.mesh;
+  const uint32_t levels = query.spacing.count;
+  LevelSets out;
+  try {
+    const cl::Context& ctx = context_->context();
+    cl::CommandQueue queue = context_->make_queue();
+    const cl::Buffer positions =
+        wrap(ctx, CL_MEM_READ_ONLY, mesh.position_data(), 3 * size_t(mesh.vertex_count()));
+    const cl::Buffer indices =
+        wrap(ctx, CL_MEM_READ_ONLY, mesh.index_data(), 3 * size_t(mesh.triangle_count()));
+    cl::Buffer field, subset;
+    if (query.use_field) field = wrap(ctx, CL_MEM_READ_ONLY, query.field.data(), query.field.size());
+    if (!plan.subset().empty())
+      subset = wrap(ctx, CL_MEM_READ_ONLY, plan.subset().data(), plan.subset().size());
+    const cl::Buffer* field_arg = query.use_field ? &field : nullptr;
+    const cl::Buffer* subset_arg = plan.subset().empty() ? nullptr : &subset;
+    cl::Buffer table(ctx, CL_MEM_READ_WRITE, size_t(plan.table_entries()) * sizeof(uint32_t));
+    std::vector<uint32_t> totals(levels);
+    cl::Buffer totals_buf = wrap(ctx, CL_MEM_WRITE_ONLY, totals.data(), totals.size());
+
+    // One work-item per work-group: each runs a serial loop over its chunk, so there is
+    // nothing to vectorise across work-items, and PoCL spreads work-groups over cores.
+    const cl::NDRange one(1);
+    cl::Kernel count = context_->make_kernel("level_sets_count");
+    cl_uint arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg);
+    count.setArg(arg, table);
+    queue.enqueueNDRangeKernel(count, cl::NullRange, cl::NDRange(plan.chunks), one);
+
+    cl::Kernel scan = context_->make_kernel("level_sets_scan");
+    scan.setArg(0, cl_uint(plan.chunks));
+    scan.setArg(1, cl_uint(plan.stride));
+    scan.setArg(2, table);
+    scan.setArg(3, totals_buf);
+    queue.enqueueNDRangeKernel(scan, cl::NullRange, cl::NDRange(levels), one);
+    void* mapped = queue.enqueueMapBuffer(totals_buf, CL_TRUE, CL_MAP_READ, 0,
+                                          totals.size() * sizeof(uint32_t));
+    set_level_offsets(query.spacing, totals, out);
+    queue.enqueueUnmapMemObject(totals_buf, mapped);
+
+    const uint32_t total = out.level_offsets.back();
+    if (total > 0) {
+      out.segments.resize(total);
+      const cl::Buffer offsets =
+          wrap(ctx, CL_MEM_READ_ONLY, out.level_offsets.data(), out.level_offsets.size());
+      const cl::Buffer segments =
+          wrap(ctx, CL_MEM_WRITE_ONLY, out.segments.data(), out.segments.size());
+      cl::Kernel write = context_->make_kernel("level_sets_write");
+      arg = set_query_args(write, plan, positions, indices, field_arg, subset_arg);
+      write.setArg(arg++, table);
+      write.setArg(arg++, offsets);
+      write.setArg(arg++, segments);
+      queue.enqueueNDRangeKernel(write, cl::NullRange, cl::NDRange(plan.chunks), one);
+      mapped = queue.enqueueMapBuffer(segments, CL_TRUE, CL_MAP_READ, 0,
+                                      out.segments.size() * sizeof(LevelSegment));
+      queue.enqueueUnmapMemObject(segments, mapped);
+    }
+    queue.finish();
+  } catch (const cl::Error& e) {
+    throw BackendError("OpenCL level sets on " + context_->description() + ": " +
+                       describe_cl_error(e));
+  }
+  return out;
+}
+
+}  // namespace bodyskel

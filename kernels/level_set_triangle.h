@@ -1,0 +1,258 @@
+// Per-triangle level-set logic, written once for both backends: compiled as OpenCL C
+// ahead of kernels/level_sets.cl (cmake/embed_kernels.cmake puts kernels/*.h first) and
+// included as C++ by the TBB twin (algo/level_sets.cpp). Only the common subset of the
+// two languages is used; the few differences (address-space qualifiers, integer type
+// names, the segment store) are macros in the preamble below.
+//
+// Conventions (core/level_sets.h): level k has value v_k = first + float(k) * step and
+// cuts triangle t iff min(s) < v_k <= max(s); a vertex is "above" iff s >= v_k. The point
+// on edge (i, j), i < j, is p_i + ((v - s_i) / (s_j - s_i)) * (p_j - p_i), always from
+// the lower vertex index, so both triangles of an edge give the same bits. Segment
+// orientation: `a` lies on the triangle edge that runs from an above vertex to a below
+// vertex in winding order, `b` on the one that runs from below to above. With n the
+// winding normal and g the scalar's gradient this makes b - a point along g x n, so a
+// closed outward surface sliced by height gives loops counter-clockwise seen from above.
+//
+// Identical cut decisions on every backend: s = (x*dx + y*dy) + z*dz and v_k are computed
+// by the same IEEE operations in the same order, without contraction into FMA (the
+// pragma below for OpenCL; -ffp-contract=off for the C++ twin, see CMakeLists.txt). The
+// first cut level is found by a division estimate and then corrected by exact
+// comparisons against v_k, so division rounding never decides a cut.
+//
+// Work is split into chunks of consecutive query items (triangles, or subset entries).
+// Three passes, no atomics: count (each chunk builds its per-level histogram row), scan
+// (each level scans its column over chunks, giving each chunk's first slot inside the
+// level), write (each chunk writes its segments; within a level, chunks and items are in
+// ascending order, so the output is grouped by level then by triangle, deterministically).
+#ifndef BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
+#define BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
+
+#ifdef __OPENCL_VERSION__
+#pragma OPENCL FP_CONTRACT OFF
+#define BS_GLOBAL __global
+// PoCL runs un-inlined helper calls per work-item slowly: force inlining everywhere.
+#define BS_INLINE static inline __attribute__((always_inline))
+#define BS_FLT_MAX FLT_MAX
+typedef uint bs_uint;
+typedef int bs_int;
+typedef ulong bs_ulong;
+// Same layout as bodyskel::LevelSegment (48 bytes; checked by a static_assert in C++).
+typedef struct {
+  float a[3];
+  float b[3];
+  ulong edge_a;
+  ulong edge_b;
+  uint level;
+  uint triangle;
+} bs_segment;
+#define BS_STORE_SEGMENT(dst, pa, pb, ea, eb, k, t)                   \
+  do {                                                                \
+    (dst)->a[0] = (pa)[0]; (dst)->a[1] = (pa)[1]; (dst)->a[2] = (pa)[2]; \
+    (dst)->b[0] = (pb)[0]; (dst)->b[1] = (pb)[1]; (dst)->b[2] = (pb)[2]; \
+    (dst)->edge_a = (ea); (dst)->edge_b = (eb);                       \
+    (dst)->level = (k); (dst)->triangle = (t);                        \
+  } while (0)
+#else
+#include "core/level_sets.h"
+
+#include <cfloat>
+#include <cstddef>
+#include <cstdint>
+#define BS_GLOBAL
+#define BS_INLINE inline __attribute__((always_inline))
+#define BS_FLT_MAX FLT_MAX
+namespace bodyskel::level_set_kernel {
+typedef uint32_t bs_uint;
+typedef int32_t bs_int;
+typedef uint64_t bs_ulong;
+typedef bodyskel::LevelSegment bs_segment;
+static_assert(sizeof(LevelSegment) == 48 && offsetof(LevelSegment, edge_a) == 24 &&
+                  offsetof(LevelSegment, level) == 40 && offsetof(LevelSegment, triangle) == 44,
+              "LevelSegment must match bs_segment in kernels/level_set_triangle.h");
+#define BS_STORE_SEGMENT(dst, pa, pb, ea, eb, k, t)   \
+  do {                                                \
+    (dst)->a = bodyskel::Vec3((pa)[0], (pa)[1], (pa)[2]); \
+    (dst)->b = bodyskel::Vec3((pb)[0], (pb)[1], (pb)[2]); \
+    (dst)->edge_a = (ea);                             \
+    (dst)->edge_b = (eb);                             \
+    (dst)->level = (k);                               \
+    (dst)->triangle = (t);                            \
+  } while (0)
+#endif
+
+// One query as the passes see it. `field` null: slicing, s = dot(p, d); `subset` null:
+// item i is triangle i.
+typedef struct {
+  BS_GLOBAL const float* positions;  // x y z per vertex
+  BS_GLOBAL const bs_uint* indices;  // 3 per triangle, winding order
+  BS_GLOBAL const float* field;      // one per vertex, or null
+  BS_GLOBAL const bs_uint* subset;   // triangle per item, or null
+  bs_uint items;                     // number of items
+  bs_uint chunk;                     // items per chunk (the last chunk may be shorter)
+  bs_uint levels;                    // spacing.count
+  bs_uint stride;                    // histogram row length: levels + 1
+  float dx, dy, dz;                  // slicing direction
+  float first, step;                 // spacing
+} bs_query;
+
+// One triangle with its scalars and the range of levels cutting it.
+typedef struct {
+  bs_uint triangle;
+  bs_uint v[3];  // vertex indices, winding order
+  float s[3];    // scalar per vertex
+  bs_int lo, hi; // levels lo..hi cut the triangle; none when hi < lo
+} bs_tri;
+
+BS_INLINE float bs_level_value(const bs_query* q, bs_int k) {
+  return q->first + (float)k * q->step;
+}
+
+BS_INLINE float bs_scalar(const bs_query* q, bs_uint v) {
+  if (q->field) return q->field[v];
+  BS_GLOBAL const float* p = q->positions + 3 * (size_t)v;
+  return (p[0] * q->dx + p[1] * q->dy) + p[2] * q->dz;
+}
+
+// Loads item `item` and finds the levels cutting it. A triangle with a non-finite
+// scalar (+inf marks vertices outside an isoline domain) is cut by none.
+BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
+  bs_tri t;
+  t.triangle = q->subset ? q->subset[item] : item;
+  BS_GLOBAL const bs_uint* idx = q->indices + 3 * (size_t)t.triangle;
+  t.v[0] = idx[0];
+  t.v[1] = idx[1];
+  t.v[2] = idx[2];
+  t.s[0] = bs_scalar(q, t.v[0]);
+  t.s[1] = bs_scalar(q, t.v[1]);
+  t.s[2] = bs_scalar(q, t.v[2]);
+  float lo_s = t.s[0] < t.s[1] ? t.s[0] : t.s[1];
+  lo_s = t.s[2] < lo_s ? t.s[2] : lo_s;
+  float hi_s = t.s[0] > t.s[1] ? t.s[0] : t.s[1];
+  hi_s = t.s[2] > hi_s ? t.s[2] : hi_s;
+  t.lo = 0;
+  t.hi = -1;
+  // Written so that NaN fails too.
+  if (!(lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX) || q->levels == 0) return t;
+  const bs_int n = (bs_int)q->levels;
+  // Estimates, clamped before the float-to-int conversion; the loops make them exact:
+  // lo = the first k with v_k > lo_s, hi = the last k with v_k <= hi_s.
+  float e_lo = (lo_s - q->first) / q->step + 1.0f;
+  float e_hi = (hi_s - q->first) / q->step;
+  e_lo = e_lo < 0.0f ? 0.0f : (e_lo > (float)n ? (float)n : e_lo);
+  e_hi = e_hi < -1.0f ? -1.0f : (e_hi > (float)(n - 1) ? (float)(n - 1) : e_hi);
+  bs_int lo = (bs_int)e_lo;
+  bs_int hi = (bs_int)e_hi;
+  while (lo > 0 && bs_level_value(q, lo - 1) > lo_s) --lo;
+  while (lo < n && bs_level_value(q, lo) <= lo_s) ++lo;
+  while (hi + 1 < n && bs_level_value(q, hi + 1) <= hi_s) ++hi;
+  while (hi >= 0 && bs_level_value(q, hi) > hi_s) --hi;
+  t.lo = lo;
+  t.hi = hi;
+  return t;
+}
+
+// The point where level value v crosses edge (i, j) of triangle t (local corners), and
+// the edge's key. Computed from the lower vertex index to the higher.
+BS_INLINE bs_ulong bs_edge_point(const bs_query* q, const bs_tri* t, int i, int j, float v,
+                                 float* out) {
+  bs_uint va = t->v[i], vb = t->v[j];
+  float sa = t->s[i], sb = t->s[j];
+  if (vb < va) {
+    bs_uint tv = va; va = vb; vb = tv;
+    float ts = sa; sa = sb; sb = ts;
+  }
+  // In [0, 1] with correctly rounded division; the clamp guards devices without it.
+  float f = (v - sa) / (sb - sa);
+  f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
+  BS_GLOBAL const float* pa = q->positions + 3 * (size_t)va;
+  BS_GLOBAL const float* pb = q->positions + 3 * (size_t)vb;
+  out[0] = pa[0] + f * (pb[0] - pa[0]);
+  out[1] = pa[1] + f * (pb[1] - pa[1]);
+  out[2] = pa[2] + f * (pb[2] - pa[2]);
+  return ((bs_ulong)va << 32) | (bs_ulong)vb;
+}
+
+// Writes the segment of level k (which cuts t) to *dst, oriented by the rule above.
+BS_INLINE void bs_emit_segment(const bs_query* q, const bs_tri* t, bs_int k,
+                               BS_GLOBAL bs_segment* dst) {
+  const float v = bs_level_value(q, k);
+  const int m = (t->s[0] >= v ? 1 : 0) | (t->s[1] >= v ? 2 : 0) | (t->s[2] >= v ? 4 : 0);
+  // Exactly one corner differs from the other two: the lone one, above or below.
+  const int lone_above = (m == 1 || m == 2 || m == 4);
+  const int lm = lone_above ? m : (7 & ~m);
+  const int i = lm == 1 ? 0 : (lm == 2 ? 1 : 2);
+  const int nxt = i == 2 ? 0 : i + 1;
+  const int prv = i == 0 ? 2 : i - 1;
+  // Edge (i, nxt) runs above->below when the lone corner is above; (prv, i) then runs
+  // below->above. A lone corner below swaps the two roles.
+  float pa[3], pb[3];
+  bs_ulong ea, eb;
+  if (lone_above) {
+    ea = bs_edge_point(q, t, i, nxt, v, pa);
+    eb = bs_edge_point(q, t, prv, i, v, pb);
+  } else {
+    ea = bs_edge_point(q, t, prv, i, v, pa);
+    eb = bs_edge_point(q, t, i, nxt, v, pb);
+  }
+  BS_STORE_SEGMENT(dst, pa, pb, ea, eb, (bs_uint)k, t->triangle);
+}
+
+BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
+  const bs_uint begin = c * q->chunk;
+  return q->items - begin < q->chunk ? q->items : begin + q->chunk;
+}
+
+// Pass 1: row[k] = number of segments chunk c has in level k. The row (stride entries)
+// belongs to this chunk alone. Built as a difference array, then prefix-summed;
+// unsigned wrap-around in the differences is harmless.
+BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* row) {
+  for (bs_uint k = 0; k < q->stride; ++k) row[k] = 0;
+  const bs_uint end = bs_chunk_end(q, c);
+  for (bs_uint item = c * q->chunk; item < end; ++item) {
+    const bs_tri t = bs_load_triangle(q, item);
+    if (t.hi < t.lo) continue;
+    row[t.lo] += 1;
+    row[t.hi + 1] -= 1;
+  }
+  bs_uint running = 0;
+  for (bs_uint k = 0; k < q->levels; ++k) {
+    running += row[k];
+    row[k] = running;
+  }
+}
+
+// Pass 2: turns column k of the chunks x stride table into exclusive prefix sums over the
+// chunks (each chunk's first slot within level k) and returns the level's total.
+BS_INLINE bs_uint bs_scan_level(bs_uint k, bs_uint chunks, bs_uint stride,
+                                BS_GLOBAL bs_uint* table) {
+  bs_uint running = 0;
+  for (bs_uint c = 0; c < chunks; ++c) {
+    const bs_uint n = table[(size_t)c * stride + k];
+    table[(size_t)c * stride + k] = running;
+    running += n;
+  }
+  return running;
+}
+
+// Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2;
+// level_offsets[k] is where level k starts in `out`.
+BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* cursor,
+                              BS_GLOBAL const bs_uint* level_offsets,
+                              BS_GLOBAL bs_segment* out) {
+  for (bs_uint k = 0; k < q->levels; ++k) cursor[k] += level_offsets[k];
+  const bs_uint end = bs_chunk_end(q, c);
+  for (bs_uint item = c * q->chunk; item < end; ++item) {
+    const bs_tri t = bs_load_triangle(q, item);
+    for (bs_int k = t.lo; k <= t.hi; ++k) {
+      const bs_uint slot = cursor[k];
+      cursor[k] = slot + 1;
+      bs_emit_segment(q, &t, k, out + slot);
+    }
+  }
+}
+
+#ifndef __OPENCL_VERSION__
+}  // namespace bodyskel::level_set_kernel
+#endif
+
+#endif  // BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
