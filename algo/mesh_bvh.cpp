@@ -1,0 +1,613 @@
+#include "algo/mesh_bvh.h"
+
+#include "algo/triangle_queries.h"
+#include "core/error.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/concurrent_vector.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace bodyskel {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Below these sizes a node is built (or binned) by one thread: task overhead would
+// outweigh the work.
+constexpr uint32_t kParallelBuildMin = 4096;
+constexpr uint32_t kParallelBinMin = 1u << 16;
+// Past this depth SAH gives way to splits by count, which halve the node: the depth,
+// and so the traversal stacks, stay bounded on pathological inputs.
+constexpr int kMaxSahDepth = 48;
+constexpr int kStackSize = 128;
+// SAH costs of one node visit and one triangle test, relative.
+constexpr float kTraversalCost = 1.0f;
+constexpr float kTriangleCost = 1.0f;
+
+float half_area(const Aabb& b) {
+  const Vec3 e = b.extent();
+  return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+}
+
+Aabb merged(Aabb a, const Aabb& b) {
+  a.lo = a.lo.cwiseMin(b.lo);
+  a.hi = a.hi.cwiseMax(b.hi);
+  return a;
+}
+
+struct BuildNode {
+  Aabb box;
+  uint32_t index = 0;  // leaf: first id; interior: first of its two children
+  uint32_t count = 0;  // leaf: triangles; interior: 0
+};
+
+// Bounds of a node's triangles and of their centroids.
+struct NodeBounds {
+  Aabb box, centroids;
+  void add(const NodeBounds& o) {
+    box = merged(box, o.box);
+    centroids = merged(centroids, o.centroids);
+  }
+};
+
+struct Bin {
+  Aabb box;
+  uint32_t count = 0;
+};
+
+class Builder {
+ public:
+  Builder(const Mesh& mesh, const BvhOptions& options, float pad)
+      : options_(options), ids_(mesh.triangle_count()), prim_box_(mesh.triangle_count()),
+        centroid_(mesh.triangle_count()) {
+    const uint32_t n = mesh.triangle_count();
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const auto& r) {
+      for (uint32_t t = r.begin(); t != r.end(); ++t) {
+        Aabb b;
+        for (uint32_t v : mesh.triangles[t]) b.extend(mesh.positions[v]);
+        b.lo.array() -= pad;
+        b.hi.array() += pad;
+        prim_box_[t] = b;
+        centroid_[t] = b.center();
+        ids_[t] = t;
+      }
+    });
+  }
+
+  void build() {
+    if (ids_.empty()) return;
+    nodes_.grow_by(1);
+    build_node(0, 0, static_cast<uint32_t>(ids_.size()), 0);
+  }
+
+  // Depth-first renumbering: makes the layout independent of task scheduling and puts
+  // each left child right after its parent.
+  std::vector<TriangleBvh::Node> flatten() const {
+    std::vector<TriangleBvh::Node> out;
+    if (nodes_.empty()) return out;
+    out.reserve(nodes_.size());
+    struct Item {
+      uint32_t build, parent;
+    };
+    std::vector<Item> stack{{0, UINT32_MAX}};
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      const BuildNode& b = nodes_[it.build];
+      const uint32_t f = static_cast<uint32_t>(out.size());
+      TriangleBvh::Node n{};
+      for (int k = 0; k < 3; ++k) {
+        n.lo[k] = b.box.lo[k];
+        n.hi[k] = b.box.hi[k];
+      }
+      n.count = b.count;
+      n.index = b.count ? b.index : 0;
+      out.push_back(n);
+      if (it.parent != UINT32_MAX) out[it.parent].index = f;
+      if (b.count == 0) {
+        stack.push_back({b.index + 1, f});
+        stack.push_back({b.index, UINT32_MAX});
+      }
+    }
+    return out;
+  }
+
+  std::vector<uint32_t>& ids() { return ids_; }
+
+ private:
+  NodeBounds bounds_of(uint32_t begin, uint32_t end) const {
+    auto body = [&](uint32_t b, uint32_t e, NodeBounds acc) {
+      for (uint32_t i = b; i < e; ++i) {
+        const uint32_t t = ids_[i];
+        acc.box = merged(acc.box, prim_box_[t]);
+        acc.centroids.extend(centroid_[t]);
+      }
+      return acc;
+    };
+    if (end - begin < kParallelBinMin) return body(begin, end, {});
+    return tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, kParallelBinMin / 4), NodeBounds{},
+        [&](const auto& r, NodeBounds acc) { return body(r.begin(), r.end(), acc); },
+        [](NodeBounds a, const NodeBounds& b) {
+          a.add(b);
+          return a;
+        });
+  }
+
+  // Bin index of centroid c along axis k; the same formula decides the partition.
+  struct Binning {
+    Vec3 lo, scale;
+    int bins;
+    int bin(const Vec3& c, int k) const {
+      return std::clamp(static_cast<int>((c[k] - lo[k]) * scale[k]), 0, bins - 1);
+    }
+  };
+
+  using Bins = std::array<std::array<Bin, 64>, 3>;
+
+  Bins bin_all(const Binning& g, uint32_t begin, uint32_t end) const {
+    auto body = [&](uint32_t b, uint32_t e, Bins acc) {
+      for (uint32_t i = b; i < e; ++i) {
+        const uint32_t t = ids_[i];
+        for (int k = 0; k < 3; ++k) {
+          Bin& bin = acc[k][g.bin(centroid_[t], k)];
+          bin.box = merged(bin.box, prim_box_[t]);
+          ++bin.count;
+        }
+      }
+      return acc;
+    };
+    if (end - begin < kParallelBinMin) return body(begin, end, Bins{});
+    return tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, kParallelBinMin / 4), Bins{},
+        [&](const auto& r, Bins acc) { return body(r.begin(), r.end(), acc); },
+        [&](Bins a, const Bins& b) {
+          for (int k = 0; k < 3; ++k)
+            for (int i = 0; i < g.bins; ++i) {
+              a[k][i].box = merged(a[k][i].box, b[k][i].box);
+              a[k][i].count += b[k][i].count;
+            }
+          return a;
+        });
+  }
+
+  struct Split {
+    int axis = -1;
+    int bin = 0;  // left side: bins [0, bin)
+    float cost = kInf;
+  };
+
+  Split best_sah_split(const Binning& g, const Bins& bins, float parent_area) const {
+    Split best;
+    std::array<float, 64> right_area{};
+    std::array<uint32_t, 64> right_count{};
+    for (int k = 0; k < 3; ++k) {
+      if (!(g.scale[k] > 0)) continue;
+      Aabb acc;
+      uint32_t cnt = 0;
+      for (int i = g.bins - 1; i > 0; --i) {
+        acc = merged(acc, bins[k][i].box);
+        cnt += bins[k][i].count;
+        right_area[i] = half_area(acc);
+        right_count[i] = cnt;
+      }
+      acc = Aabb{};
+      cnt = 0;
+      for (int i = 1; i < g.bins; ++i) {
+        acc = merged(acc, bins[k][i - 1].box);
+        cnt += bins[k][i - 1].count;
+        if (cnt == 0 || right_count[i] == 0) continue;
+        const float cost =
+            kTraversalCost + kTriangleCost * (half_area(acc) * float(cnt) +
+                                              right_area[i] * float(right_count[i])) /
+                                 parent_area;
+        if (cost < best.cost) best = {k, i, cost};
+      }
+    }
+    return best;
+  }
+
+  void make_leaf(uint32_t node, uint32_t begin, uint32_t end) {
+    nodes_[node].index = begin;
+    nodes_[node].count = end - begin;
+  }
+
+  // Orders ids[begin, end) so the lower half (by centroid along the longest centroid
+  // axis) comes first; returns the middle.
+  uint32_t median_split(uint32_t begin, uint32_t end, const Aabb& centroids) {
+    int axis;
+    centroids.extent().maxCoeff(&axis);
+    const uint32_t mid = begin + (end - begin) / 2;
+    // Ties broken by id so the order, and so the tree, is deterministic.
+    std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
+                     [&](uint32_t a, uint32_t b) {
+                       const float ca = centroid_[a][axis], cb = centroid_[b][axis];
+                       return ca < cb || (ca == cb && a < b);
+                     });
+    return mid;
+  }
+
+  void build_node(uint32_t node, uint32_t begin, uint32_t end, int depth) {
+    const NodeBounds nb = bounds_of(begin, end);
+    nodes_[node].box = nb.box;
+    const uint32_t n = end - begin;
+    const uint32_t max_leaf = static_cast<uint32_t>(options_.max_leaf_triangles);
+    if (n == 1) return make_leaf(node, begin, end);
+
+    uint32_t mid = 0;
+    if (options_.split == BvhSplit::Median || depth >= kMaxSahDepth) {
+      if (n <= max_leaf) return make_leaf(node, begin, end);
+      mid = median_split(begin, end, nb.centroids);
+    } else {
+      Binning g{nb.centroids.lo, Vec3::Zero(), options_.sah_bins};
+      const Vec3 ext = nb.centroids.extent();
+      for (int k = 0; k < 3; ++k)
+        // The factor below 1 keeps the largest centroid inside the last bin.
+        g.scale[k] = ext[k] > 0 ? float(g.bins) * (1.0f - 1e-6f) / ext[k] : 0.0f;
+      const Split s = best_sah_split(g, bin_all(g, begin, end), half_area(nb.box));
+      const float leaf_cost = kTriangleCost * float(n);
+      if (n <= max_leaf && !(s.cost < leaf_cost)) return make_leaf(node, begin, end);
+      if (s.axis < 0) {
+        // All centroids coincide: no plane separates them, split by count.
+        mid = median_split(begin, end, nb.centroids);
+      } else {
+        auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t t) {
+          return g.bin(centroid_[t], s.axis) < s.bin;
+        });
+        mid = static_cast<uint32_t>(it - ids_.begin());
+      }
+    }
+
+    const uint32_t left = static_cast<uint32_t>(nodes_.grow_by(2) - nodes_.begin());
+    nodes_[node].index = left;
+    nodes_[node].count = 0;
+    if (n >= kParallelBuildMin) {
+      tbb::parallel_invoke([&] { build_node(left, begin, mid, depth + 1); },
+                           [&] { build_node(left + 1, mid, end, depth + 1); });
+    } else {
+      build_node(left, begin, mid, depth + 1);
+      build_node(left + 1, mid, end, depth + 1);
+    }
+  }
+
+  const BvhOptions& options_;
+  std::vector<uint32_t> ids_;
+  std::vector<Aabb> prim_box_;
+  std::vector<Vec3> centroid_;
+  tbb::concurrent_vector<BuildNode> nodes_;
+};
+
+void validate(const Mesh& mesh, const BvhOptions& options) {
+  if (options.max_leaf_triangles < 1 || options.max_leaf_triangles > 16)
+    throw std::invalid_argument("BvhOptions::max_leaf_triangles must be in 1..16, got " +
+                                std::to_string(options.max_leaf_triangles));
+  if (options.sah_bins < 2 || options.sah_bins > 64)
+    throw std::invalid_argument("BvhOptions::sah_bins must be in 2..64, got " +
+                                std::to_string(options.sah_bins));
+  const std::string where = mesh.meta.source_path.empty() ? "<mesh>" : mesh.meta.source_path;
+  const uint32_t nv = mesh.vertex_count();
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (uint32_t v : mesh.triangles[t])
+      if (v >= nv)
+        throw InputError(where,
+                         "triangle " + std::to_string(t) + " references vertex " +
+                             std::to_string(v) + " but the mesh has " + std::to_string(nv),
+                         "load meshes with load_mesh, which drops such faces");
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    if (!mesh.positions[v].allFinite())
+      throw InputError(where, "vertex " + std::to_string(v) + " has a non-finite coordinate",
+                       "remove NaN/inf vertices before building the BVH");
+}
+
+// Box padding: a few float ulps of the largest coordinate, so round-off in the slab
+// test (and in the projected triangle test) never misses a triangle on a box face.
+float box_padding(const Mesh& mesh) {
+  const Aabb b = bounds(mesh);
+  if (mesh.positions.empty()) return 0;
+  const float scale = std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+  return 1e-6f * std::max(scale, std::numeric_limits<float>::min());
+}
+
+// A ray's slab-test constants. Axes whose direction is (numerically) zero are tested
+// by the origin's position alone, avoiding 0 * inf.
+struct RayBox {
+  Vec3 origin, inv;
+  bool flat[3];
+  RayBox(const Vec3& o, const Vec3& d) : origin(o) {
+    for (int k = 0; k < 3; ++k) {
+      inv[k] = 1.0f / d[k];
+      flat[k] = !std::isfinite(inv[k]);
+    }
+  }
+  // Entry t of the box within [t_min, t_max], or +inf when it is missed. Both ends
+  // are widened by a few ulps (PBRT's robust slab test).
+  float enter(const TriangleBvh::Node& n, float t_min, float t_max) const {
+    for (int k = 0; k < 3; ++k) {
+      if (flat[k]) {
+        if (origin[k] < n.lo[k] || origin[k] > n.hi[k]) return kInf;
+        continue;
+      }
+      float t0 = (n.lo[k] - origin[k]) * inv[k], t1 = (n.hi[k] - origin[k]) * inv[k];
+      if (t0 > t1) std::swap(t0, t1);
+      t0 -= 4e-7f * std::abs(t0);
+      t1 += 4e-7f * std::abs(t1);
+      t_min = std::max(t_min, t0);
+      t_max = std::min(t_max, t1);
+    }
+    return t_min <= t_max ? t_min : kInf;
+  }
+};
+
+float box_distance2(const TriangleBvh::Node& n, const Vec3& p) {
+  float d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const float d = std::max({n.lo[k] - p[k], 0.0f, p[k] - n.hi[k]});
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// Lexicographic (t, triangle) order of hits: ties between coincident triangles are
+// decided the same way in the BVH and in the reference.
+bool before(double t, uint32_t tri, double best_t, uint32_t best_tri) {
+  return t < best_t || (t == best_t && tri < best_tri);
+}
+
+bool hit_order(const TriangleBvh::Hit& a, const TriangleBvh::Hit& b) {
+  return a.t < b.t || (a.t == b.t && a.triangle < b.triangle);
+}
+
+template <typename F>
+void for_each_triangle_hit(const Mesh& mesh, const WatertightRay& ray, uint32_t tri,
+                           double t_min, double t_max, F&& f) {
+  const Tri& v = mesh.triangles[tri];
+  if (auto h = ray.intersect(mesh.positions[v[0]], mesh.positions[v[1]], mesh.positions[v[2]],
+                             t_min, t_max))
+    f(*h);
+}
+
+TriangleBvh::Hit to_hit(const RayTriangleHit& h, uint32_t tri) {
+  return {static_cast<float>(h.t), tri, h.u, h.v};
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(const Mesh& mesh, const BvhOptions& options) : mesh_(mesh) {
+  validate(mesh, options);
+  Builder builder(mesh, options, box_padding(mesh));
+  builder.build();
+  nodes_ = builder.flatten();
+  ids_ = std::move(builder.ids());
+}
+
+// Visits the leaves whose boxes the ray enters within [t_min, t_max], nearer child
+// first. leaf(node, t_max) may lower t_max (closest-hit) and returns true to stop.
+template <typename Leaf>
+void TriangleBvh::traverse_ray(const Vec3& origin, const Vec3& dir, float t_min, float t_max,
+                               Leaf&& leaf) const {
+  if (nodes_.empty()) return;
+  const RayBox rb(origin, dir);
+  struct Entry {
+    uint32_t node;
+    float t;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  const float t_root = rb.enter(nodes_[0], t_min, t_max);
+  if (t_root == kInf) return;
+  stack[top++] = {0, t_root};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.t > t_max) continue;
+    const Node& n = nodes_[e.node];
+    if (n.count) {
+      if (leaf(n, t_max)) return;
+      continue;
+    }
+    const uint32_t l = e.node + 1, r = n.index;
+    const float tl = rb.enter(nodes_[l], t_min, t_max), tr = rb.enter(nodes_[r], t_min, t_max);
+    // Push the far child first so the near one is visited next.
+    if (tl <= tr) {
+      if (tr != kInf) stack[top++] = {r, tr};
+      if (tl != kInf) stack[top++] = {l, tl};
+    } else {
+      if (tl != kInf) stack[top++] = {l, tl};
+      stack[top++] = {r, tr};
+    }
+  }
+}
+
+std::optional<TriangleBvh::Hit> TriangleBvh::first_hit(const Vec3& origin, const Vec3& dir,
+                                                       float t_max) const {
+  if (dir.isZero(0) || !(t_max >= 0)) return std::nullopt;
+  const WatertightRay ray(origin, dir);
+  double best_t = std::numeric_limits<double>::infinity();
+  uint32_t best_tri = UINT32_MAX;
+  RayTriangleHit best{};
+  traverse_ray(origin, dir, 0.0f, t_max, [&](const Node& n, float& t_cap) {
+    for (uint32_t i = n.index; i < n.index + n.count; ++i) {
+      const uint32_t tri = ids_[i];
+      for_each_triangle_hit(mesh_, ray, tri, 0.0, t_max, [&](const RayTriangleHit& h) {
+        if (before(h.t, tri, best_t, best_tri)) {
+          best_t = h.t;
+          best_tri = tri;
+          best = h;
+          // Boxes entered exactly at best_t may still hold a lower-index tie.
+          t_cap = std::nextafter(static_cast<float>(h.t), kInf);
+        }
+      });
+    }
+    return false;
+  });
+  if (best_tri == UINT32_MAX) return std::nullopt;
+  return to_hit(best, best_tri);
+}
+
+void TriangleBvh::ray_hits(const Vec3& origin, const Vec3& dir, float t_min, float t_max,
+                           std::vector<Hit>& out) const {
+  if (dir.isZero(0) || !(t_min <= t_max)) return;
+  const WatertightRay ray(origin, dir);
+  traverse_ray(origin, dir, t_min, t_max, [&](const Node& n, float&) {
+    for (uint32_t i = n.index; i < n.index + n.count; ++i) {
+      const uint32_t tri = ids_[i];
+      for_each_triangle_hit(mesh_, ray, tri, t_min, t_max,
+                            [&](const RayTriangleHit& h) { out.push_back(to_hit(h, tri)); });
+    }
+    return false;
+  });
+}
+
+void TriangleBvh::all_hits(const Vec3& a, const Vec3& b, std::vector<Hit>& out) const {
+  out.clear();
+  ray_hits(a, b - a, 0.0f, 1.0f, out);
+  std::sort(out.begin(), out.end(), hit_order);
+}
+
+bool TriangleBvh::segment_crosses_surface(const Vec3& a, const Vec3& b) const {
+  const Vec3 dir = b - a;
+  if (dir.isZero(0)) return false;
+  const WatertightRay ray(a, dir);
+  bool found = false;
+  traverse_ray(a, dir, 0.0f, 1.0f, [&](const Node& n, float&) {
+    for (uint32_t i = n.index; i < n.index + n.count && !found; ++i)
+      for_each_triangle_hit(mesh_, ray, ids_[i], 0.0, 1.0,
+                            [&](const RayTriangleHit&) { found = true; });
+    return found;
+  });
+  return found;
+}
+
+TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& p) const {
+  Nearest best{kInf, UINT32_MAX, p};
+  if (nodes_.empty()) return best;
+  float best_d2 = kInf;
+  struct Entry {
+    uint32_t node;
+    float d2;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, box_distance2(nodes_[0], p)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 > best_d2) continue;
+    const Node& n = nodes_[e.node];
+    if (n.count) {
+      for (uint32_t i = n.index; i < n.index + n.count; ++i) {
+        const uint32_t tri = ids_[i];
+        const Tri& v = mesh_.triangles[tri];
+        const Vec3 q = closest_point_on_triangle(p, mesh_.positions[v[0]], mesh_.positions[v[1]],
+                                                 mesh_.positions[v[2]]);
+        const float d2 = (q - p).squaredNorm();
+        if (before(d2, tri, best_d2, best.triangle)) {
+          best_d2 = d2;
+          best.triangle = tri;
+          best.point = q;
+        }
+      }
+      continue;
+    }
+    const uint32_t l = e.node + 1, r = n.index;
+    const float dl = box_distance2(nodes_[l], p), dr = box_distance2(nodes_[r], p);
+    if (dl <= dr) {
+      stack[top++] = {r, dr};
+      stack[top++] = {l, dl};
+    } else {
+      stack[top++] = {l, dl};
+      stack[top++] = {r, dr};
+    }
+  }
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+TriangleBvh::Stats TriangleBvh::stats() const {
+  Stats s;
+  s.nodes = static_cast<uint32_t>(nodes_.size());
+  if (nodes_.empty()) return s;
+  auto area = [](const Node& n) {
+    Aabb b;
+    b.lo = Vec3(n.lo[0], n.lo[1], n.lo[2]);
+    b.hi = Vec3(n.hi[0], n.hi[1], n.hi[2]);
+    return half_area(b);
+  };
+  const float root_area = area(nodes_[0]);
+  struct Item {
+    uint32_t node, depth;
+  };
+  std::vector<Item> stack{{0, 0}};
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const Node& n = nodes_[it.node];
+    s.max_depth = std::max(s.max_depth, it.depth);
+    const double rel = root_area > 0 ? area(n) / root_area : 1.0;
+    if (n.count) {
+      ++s.leaves;
+      s.sah_cost += rel * kTriangleCost * n.count;
+    } else {
+      s.sah_cost += rel * kTraversalCost;
+      stack.push_back({it.node + 1, it.depth + 1});
+      stack.push_back({n.index, it.depth + 1});
+    }
+  }
+  return s;
+}
+
+std::optional<TriangleBvh::Hit> reference_first_hit(const Mesh& mesh, const Vec3& origin,
+                                                    const Vec3& dir, float t_max) {
+  if (dir.isZero(0) || !(t_max >= 0)) return std::nullopt;
+  const WatertightRay ray(origin, dir);
+  std::optional<TriangleBvh::Hit> best;
+  double best_t = std::numeric_limits<double>::infinity();
+  for (uint32_t tri = 0; tri < mesh.triangle_count(); ++tri)
+    for_each_triangle_hit(mesh, ray, tri, 0.0, t_max, [&](const RayTriangleHit& h) {
+      if (before(h.t, tri, best_t, best ? best->triangle : UINT32_MAX)) {
+        best_t = h.t;
+        best = to_hit(h, tri);
+      }
+    });
+  return best;
+}
+
+void reference_all_hits(const Mesh& mesh, const Vec3& a, const Vec3& b,
+                        std::vector<TriangleBvh::Hit>& out) {
+  out.clear();
+  const Vec3 dir = b - a;
+  if (dir.isZero(0)) return;
+  const WatertightRay ray(a, dir);
+  for (uint32_t tri = 0; tri < mesh.triangle_count(); ++tri)
+    for_each_triangle_hit(mesh, ray, tri, 0.0, 1.0,
+                          [&](const RayTriangleHit& h) { out.push_back(to_hit(h, tri)); });
+  std::sort(out.begin(), out.end(), hit_order);
+}
+
+TriangleBvh::Nearest reference_nearest(const Mesh& mesh, const Vec3& p) {
+  TriangleBvh::Nearest best{kInf, UINT32_MAX, p};
+  float best_d2 = kInf;
+  for (uint32_t tri = 0; tri < mesh.triangle_count(); ++tri) {
+    const Tri& v = mesh.triangles[tri];
+    const Vec3 q = closest_point_on_triangle(p, mesh.positions[v[0]], mesh.positions[v[1]],
+                                             mesh.positions[v[2]]);
+    const float d2 = (q - p).squaredNorm();
+    if (before(d2, tri, best_d2, best.triangle)) {
+      best_d2 = d2;
+      best.triangle = tri;
+      best.point = q;
+    }
+  }
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+}  // namespace bodyskel
