@@ -86,3 +86,49 @@ inline EdgeGraph graph_from_edges(uint32_t n, const std::vector<WEdge>& edges) {
 }
 
 }  // namespace bodyskel::test
+
+namespace bodyskel::test {
+
+// Torus around +z (ring radius R, tube radius r), outward counter-clockwise faces.
+inline Mesh torus(uint32_t nu, uint32_t nv, float R, float r) {
+  const float pi = 3.14159265358979f;
+  Mesh m;
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      const float u = 2 * pi * static_cast<float>(i) / static_cast<float>(nu);
+      const float v = 2 * pi * static_cast<float>(j) / static_cast<float>(nv);
+      m.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                               r * std::sin(v));
+    }
+  auto id = [&](uint32_t i, uint32_t j) { return (i % nu) * nv + j % nv; };
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+// Moebius strip (nu cells around, nv vertices across): non-orientable, so triangles
+// across the seam have opposite windings.
+inline Mesh moebius(uint32_t nu, uint32_t nv, float R = 2.0f, float w = 0.5f) {
+  const float pi = 3.14159265358979f;
+  Mesh m;
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j < nv; ++j) {
+      const float u = 2 * pi * static_cast<float>(i) / static_cast<float>(nu);
+      const float v = w * (2.0f * static_cast<float>(j) / static_cast<float>(nv - 1) - 1.0f);
+      m.positions.emplace_back((R + v * std::cos(u / 2)) * std::cos(u), (R + v * std::cos(u / 2)) * std::sin(u),
+                               v * std::sin(u / 2));
+    }
+  // Column nu is column 0 turned over: v -> -v.
+  auto id = [&](uint32_t i, uint32_t j) { return i < nu ? i * nv + j : (nv - 1 - j); };
+  for (uint32_t i = 0; i < nu; ++i)
+    for (uint32_t j = 0; j + 1 < nv; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+}  // namespace bodyskel::test
