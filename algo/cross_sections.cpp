@@ -1,0 +1,272 @@
+#include "algo/cross_sections.h"
+
+#include "algo/polylines.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace bodyskel {
+
+namespace {
+
+constexpr int kOverlapSamples = 16;  // points of one polygon tested inside the other
+
+void compute_metrics(Loop& loop) {
+  const size_t n = loop.points.size();
+  double area2 = 0, perimeter = 0, cx = 0, cy = 0;
+  loop.lo = loop.hi = n ? loop.points[0] : Vec2::Zero();
+  const Vec2 m = n ? loop.points[0] : Vec2::Zero();  // shoelace about a point of the loop (eq. 2's M)
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 a = loop.points[i] - m, b = loop.points[(i + 1) % n] - m;
+    const double cross = double(a.x()) * b.y() - double(a.y()) * b.x();
+    area2 += cross;
+    cx += (a.x() + b.x()) * cross;
+    cy += (a.y() + b.y()) * cross;
+    perimeter += (b - a).norm();
+    loop.lo = loop.lo.cwiseMin(loop.points[i]);
+    loop.hi = loop.hi.cwiseMax(loop.points[i]);
+  }
+  loop.area = static_cast<float>(std::abs(area2) / 2);
+  loop.perimeter = static_cast<float>(perimeter);
+  loop.circularity = perimeter > 0 ? static_cast<float>(4 * M_PI * loop.area / (perimeter * perimeter)) : 0.f;
+  if (std::abs(area2) > 1e-30)
+    loop.centroid = m + Vec2(static_cast<float>(cx / (3 * area2)), static_cast<float>(cy / (3 * area2)));
+  else
+    loop.centroid = 0.5f * (loop.lo + loop.hi);
+}
+
+bool boxes_overlap(const Vec2& alo, const Vec2& ahi, const Vec2& blo, const Vec2& bhi, float margin = 0) {
+  return alo.x() <= bhi.x() + margin && blo.x() <= ahi.x() + margin && alo.y() <= bhi.y() + margin &&
+         blo.y() <= ahi.y() + margin;
+}
+
+// Some of a's points (or its centroid) inside b.
+bool any_inside(const Loop& a, const Loop& b) {
+  if (point_in_polygon(b.points, a.centroid)) return true;
+  const size_t n = a.points.size(), step = std::max<size_t>(1, n / kOverlapSamples);
+  for (size_t i = 0; i < n; i += step)
+    if (point_in_polygon(b.points, a.points[i])) return true;
+  return false;
+}
+
+bool loops_overlap(const Loop& a, const Loop& b) {
+  return boxes_overlap(a.lo, a.hi, b.lo, b.hi) && (any_inside(a, b) || any_inside(b, a));
+}
+
+// b lies within a: a is an outer shell around b (skirt around legs, coat around torso).
+bool contains(const Loop& a, const Loop& b) {
+  if (a.area <= b.area || b.lo.x() < a.lo.x() || b.lo.y() < a.lo.y() || b.hi.x() > a.hi.x() ||
+      b.hi.y() > a.hi.y())
+    return false;
+  const size_t n = b.points.size(), step = std::max<size_t>(1, n / kOverlapSamples);
+  for (size_t i = 0; i < n; i += step)
+    if (!point_in_polygon(a.points, b.points[i])) return false;
+  return true;
+}
+
+struct OpenChain {
+  std::vector<Vec2> points;
+  std::vector<uint32_t> triangles;
+};
+
+// Joins open chains end to end, nearest gap first, while the gap is under max_gap; a
+// chain whose nearest partner is its own start is closed. Chains left open are dropped:
+// an open sheet (a skirt's hem, a cape) has no inside.
+void close_gaps(std::vector<OpenChain> chains, float max_gap, std::vector<Loop>& out) {
+  while (!chains.empty()) {
+    // Find the best join from the end of chain i to the start of chain j (j may be i).
+    float best = max_gap;
+    size_t bi = SIZE_MAX, bj = SIZE_MAX;
+    bool reverse_j = false;
+    for (size_t i = 0; i < chains.size(); ++i)
+      for (size_t j = 0; j < chains.size(); ++j) {
+        const Vec2& end = chains[i].points.back();
+        float d = (end - chains[j].points.front()).norm();
+        if (d < best) best = d, bi = i, bj = j, reverse_j = false;
+        if (j != i) {
+          float r = (end - chains[j].points.back()).norm();
+          if (r < best) best = r, bi = i, bj = j, reverse_j = true;
+        }
+      }
+    if (bi == SIZE_MAX) return;
+    if (bi == bj) {
+      Loop loop;
+      loop.points = std::move(chains[bi].points);
+      loop.triangles = std::move(chains[bi].triangles);
+      loop.gap_closed = true;
+      if (loop.points.size() >= 3) out.push_back(std::move(loop));
+      chains.erase(chains.begin() + static_cast<long>(bi));
+      continue;
+    }
+    OpenChain& a = chains[bi];
+    OpenChain& b = chains[bj];
+    if (reverse_j) std::reverse(b.points.begin(), b.points.end());
+    a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+    a.triangles.insert(a.triangles.end(), b.triangles.begin(), b.triangles.end());
+    chains.erase(chains.begin() + static_cast<long>(bj));
+  }
+}
+
+uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+void build_regions(PlaneSection& plane, float scale, const CrossSectionOptions& opt) {
+  const size_t n = plane.loops.size();
+  std::vector<uint8_t> dropped(n, 0);
+  if (opt.inner)
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = 0; b < n && !dropped[a]; ++b)
+        if (a != b && contains(plane.loops[a], plane.loops[b])) dropped[a] = 1;
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      if (!dropped[a] && !dropped[b] && loops_overlap(plane.loops[a], plane.loops[b]))
+        parent[find_root(parent, static_cast<uint32_t>(b))] = find_root(parent, static_cast<uint32_t>(a));
+  std::vector<int> region_of(n, -1);
+  for (size_t a = 0; a < n; ++a) {
+    if (dropped[a]) continue;
+    uint32_t r = find_root(parent, static_cast<uint32_t>(a));
+    if (region_of[r] < 0) {
+      region_of[r] = static_cast<int>(plane.regions.size());
+      plane.regions.emplace_back();
+    }
+    plane.regions[region_of[r]].loops.push_back(static_cast<uint32_t>(a));
+  }
+  const float s2 = scale * scale;
+  for (Region& region : plane.regions) {
+    std::sort(region.loops.begin(), region.loops.end(),
+              [&](uint32_t a, uint32_t b) { return plane.loops[a].area > plane.loops[b].area; });
+    const Loop& big = plane.loops[region.loops[0]];
+    region.area = big.area;
+    region.centroid = big.centroid;
+    region.lo = big.lo;
+    region.hi = big.hi;
+    for (uint32_t l : region.loops) {
+      region.lo = region.lo.cwiseMin(plane.loops[l].lo);
+      region.hi = region.hi.cwiseMax(plane.loops[l].hi);
+    }
+    region.kept = region.area >= opt.min_area * s2 &&
+                  !(big.circularity < opt.min_circularity && region.area < opt.small_region_area * s2);
+  }
+}
+
+}  // namespace
+
+int PlaneSection::kept_regions() const {
+  return static_cast<int>(std::count_if(regions.begin(), regions.end(), [](const Region& r) { return r.kept; }));
+}
+
+PlaneBasis PlaneBasis::for_direction(const Vec3& dir) {
+  const Vec3 d = dir.normalized();
+  // Keep canonical axes where they fit: z slices map to (x, y), x slices to (y, z).
+  const Vec3 hint = std::abs(d.z()) > 0.9f ? Vec3::UnitX() : Vec3::UnitY();
+  PlaneBasis b;
+  b.e1 = (hint - hint.dot(d) * d).normalized();
+  b.e2 = d.cross(b.e1);
+  return b;
+}
+
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& q) {
+  bool inside = false;
+  const size_t n = poly.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) &&
+        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const PlaneBasis& basis, float scale,
+                                               const CrossSectionOptions& opt) {
+  const std::vector<std::vector<Polyline>> polylines = chain_polylines(sets);
+  std::vector<PlaneSection> planes(sets.spacing.count);
+  tbb::parallel_for(uint32_t(0), sets.spacing.count, [&](uint32_t k) {
+    PlaneSection& plane = planes[k];
+    plane.value = sets.spacing.value(k);
+    std::vector<OpenChain> open;
+    for (const Polyline& line : polylines[k]) {
+      std::vector<Vec2> pts(line.points.size());
+      for (size_t i = 0; i < pts.size(); ++i) pts[i] = Vec2(basis.e1.dot(line.points[i]), basis.e2.dot(line.points[i]));
+      if (line.closed) {
+        if (pts.size() < 3) continue;
+        Loop loop;
+        loop.points = std::move(pts);
+        loop.triangles = line.triangles;
+        plane.loops.push_back(std::move(loop));
+      } else if (pts.size() >= 2) {
+        open.push_back({std::move(pts), line.triangles});
+      }
+    }
+    close_gaps(std::move(open), opt.max_gap * scale, plane.loops);
+    for (Loop& loop : plane.loops) compute_metrics(loop);
+    build_regions(plane, scale, opt);
+  });
+  return planes;
+}
+
+uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
+  while (components[c].merged_into != UINT32_MAX && components[c].merge_plane <= plane) c = components[c].merged_into;
+  return c;
+}
+
+Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
+  Sweep sweep;
+  sweep.region_component.resize(planes.size());
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const PlaneSection& plane = planes[k];
+    sweep.region_component[k].assign(plane.regions.size(), UINT32_MAX);
+    for (size_t j = 0; j < plane.regions.size(); ++j) {
+      const Region& region = plane.regions[j];
+      if (!region.kept) continue;
+      std::vector<uint32_t> linked;
+      if (k > 0) {
+        const PlaneSection& below = planes[k - 1];
+        for (size_t i = 0; i < below.regions.size(); ++i) {
+          const uint32_t c = sweep.region_component[k - 1][i];
+          if (c == UINT32_MAX || !boxes_overlap(region.lo, region.hi, below.regions[i].lo, below.regions[i].hi))
+            continue;
+          bool overlap = false;
+          for (uint32_t a : region.loops)
+            for (uint32_t b : below.regions[i].loops)
+              overlap = overlap || loops_overlap(plane.loops[a], below.loops[b]);
+          if (overlap) linked.push_back(sweep.owner(c, static_cast<uint32_t>(k)));
+        }
+      }
+      std::sort(linked.begin(), linked.end());
+      linked.erase(std::unique(linked.begin(), linked.end()), linked.end());
+      uint32_t comp;
+      if (linked.empty()) {
+        comp = static_cast<uint32_t>(sweep.components.size());
+        SweepComponent born;
+        born.birth_plane = static_cast<uint32_t>(k);
+        born.birth_centroid = region.centroid;
+        sweep.components.push_back(born);
+      } else {
+        comp = *std::max_element(linked.begin(), linked.end(), [&](uint32_t a, uint32_t b) {
+          return sweep.components[a].volume < sweep.components[b].volume;
+        });
+        for (uint32_t other : linked)
+          if (other != comp) {
+            sweep.components[other].merge_plane = static_cast<uint32_t>(k);
+            sweep.components[other].merged_into = comp;
+            sweep.components[comp].volume += sweep.components[other].volume;
+          }
+      }
+      sweep.region_component[k][j] = comp;
+      sweep.components[comp].volume += static_cast<double>(region.area) * spacing;
+      sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, region.area);
+    }
+  }
+  return sweep;
+}
+
+}  // namespace bodyskel

@@ -1,0 +1,191 @@
+#include "algo/curve_skeleton.h"
+
+#include "algo/polylines.h"
+#include "algo/sssp.h"
+#include "core/error.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bodyskel {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Shells smaller than this (vertices) are crumbs, not worth a bridge.
+constexpr uint32_t kMinShell = 8;
+constexpr size_t kBridgeSamples = 2000;
+
+// Connected pieces of the part's graph, as lists of vertices.
+std::vector<std::vector<uint32_t>> graph_components(const EdgeGraph& g, const std::vector<uint8_t>& keep) {
+  std::vector<uint32_t> comp(g.vertex_count(), UINT32_MAX);
+  std::vector<std::vector<uint32_t>> out;
+  std::vector<uint32_t> stack;
+  for (uint32_t s = 0; s < g.vertex_count(); ++s) {
+    if (!keep[s] || comp[s] != UINT32_MAX) continue;
+    out.emplace_back();
+    comp[s] = static_cast<uint32_t>(out.size() - 1);
+    stack.push_back(s);
+    while (!stack.empty()) {
+      uint32_t v = stack.back();
+      stack.pop_back();
+      out.back().push_back(v);
+      for (uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
+        if (comp[g.targets[e]] == UINT32_MAX) comp[g.targets[e]] = comp[s], stack.push_back(g.targets[e]);
+    }
+  }
+  return out;
+}
+
+std::vector<uint32_t> subsample(const std::vector<uint32_t>& v, size_t at_most) {
+  if (v.size() <= at_most) return v;
+  std::vector<uint32_t> out;
+  const double step = static_cast<double>(v.size()) / static_cast<double>(at_most);
+  for (size_t i = 0; i < at_most; ++i) out.push_back(v[static_cast<size_t>(i * step)]);
+  return out;
+}
+
+// Geodesic distance from `source` over the part, bridging shells (see header).
+std::vector<float> part_distances(const Mesh& mesh, const EdgeGraph& g, const std::vector<uint8_t>& keep,
+                                  uint32_t source, const DeltaSteppingOptions& opt) {
+  const uint32_t src[1] = {source};
+  std::vector<float> dist = delta_stepping(g, src, opt);
+  std::vector<std::vector<uint32_t>> shells = graph_components(g, keep);
+  std::sort(shells.begin(), shells.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::vector<uint32_t> reached;
+  for (uint32_t v = 0; v < dist.size(); ++v)
+    if (keep[v] && dist[v] < kInf) reached.push_back(v);
+  for (const auto& shell : shells) {
+    if (shell.size() < kMinShell || dist[shell[0]] < kInf) continue;
+    const std::vector<uint32_t> from = subsample(reached, kBridgeSamples), to = subsample(shell, kBridgeSamples / 4);
+    float best = kInf, offset = 0;
+    uint32_t start = shell[0];
+    for (uint32_t v : to)
+      for (uint32_t u : from) {
+        const float d = (mesh.positions[u] - mesh.positions[v]).norm();
+        if (d < best) best = d, start = v, offset = dist[u] + d;
+      }
+    const uint32_t s[1] = {start};
+    const std::vector<float> local = delta_stepping(g, s, opt);
+    for (uint32_t v : shell)
+      if (local[v] < kInf) dist[v] = local[v] + offset, reached.push_back(v);
+  }
+  return dist;
+}
+
+SkeletonNode node_of(const Polyline& piece, float distance, uint32_t pieces) {
+  SkeletonNode node;
+  node.distance = distance;
+  node.pieces = pieces;
+  node.closed = piece.closed;
+  Vec3d sum = Vec3d::Zero();
+  for (const Vec3& p : piece.points) sum += p.cast<double>();
+  node.position = (sum / static_cast<double>(piece.points.size())).cast<float>();
+  const size_t n = piece.points.size();
+  for (size_t i = 0; i + 1 < n + (piece.closed ? 1 : 0); ++i)
+    node.perimeter += (piece.points[(i + 1) % n] - piece.points[i]).norm();
+  double s = 0, s2 = 0;
+  for (const Vec3& p : piece.points) {
+    const double r = (p - node.position).norm();
+    s += r, s2 += r * r;
+  }
+  node.radius_mean = static_cast<float>(s / n);
+  node.radius_spread = static_cast<float>(std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
+  return node;
+}
+
+float piece_length(const Polyline& p) {
+  float len = 0;
+  for (size_t i = 0; i + 1 < p.points.size(); ++i) len += (p.points[i + 1] - p.points[i]).norm();
+  if (p.closed && p.points.size() > 1) len += (p.points.front() - p.points.back()).norm();
+  return len;
+}
+
+PartSkeleton part_skeleton(const Mesh& mesh, const Segmentation& seg, Part part, uint32_t source,
+                           const LevelSetEngine& engine, const CurveSkeletonOptions& opt) {
+  PartSkeleton out;
+  out.part = part;
+  out.source = source;
+  std::vector<uint8_t> keep(mesh.vertex_count());
+  for (uint32_t v = 0; v < keep.size(); ++v) keep[v] = seg.vertex_part[v] == static_cast<uint8_t>(part);
+  const EdgeGraph graph = mesh_edge_graph(mesh, keep);
+  DeltaSteppingOptions sssp;
+  sssp.delta = opt.delta;
+  std::vector<float> dist = part_distances(mesh, graph, keep, source, sssp);
+  std::vector<uint32_t> tris;
+  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Tri& f = mesh.triangles[t];
+    if (keep[f[0]] && keep[f[1]] && keep[f[2]]) tris.push_back(t);
+  }
+  for (uint32_t v = 0; v < dist.size(); ++v)
+    if (keep[v] && dist[v] < kInf) out.max_distance = std::max(out.max_distance, dist[v]);
+  if (!(out.max_distance > 0) || tris.empty()) return out;
+  LevelSpacing spacing;
+  spacing.step = out.max_distance / static_cast<float>(opt.isolines);
+  spacing.first = spacing.step;
+  spacing.count = opt.isolines - 1;
+  const LevelSets sets = engine.compute(LevelSetQuery::isolines(mesh, dist, spacing, tris));
+  const std::vector<std::vector<Polyline>> pieces = chain_polylines(sets);
+  for (uint32_t k = 0; k < spacing.count; ++k) {
+    if (pieces[k].empty()) continue;
+    const Polyline* main = &pieces[k][0];
+    float best = piece_length(*main);
+    for (const Polyline& p : pieces[k])
+      if (float len = piece_length(p); len > best) best = len, main = &p;
+    out.nodes.push_back(node_of(*main, spacing.value(k), static_cast<uint32_t>(pieces[k].size())));
+  }
+  return out;
+}
+
+uint32_t nearest_node(const PartSkeleton& s, const Vec3& p) {
+  uint32_t best = 0;
+  for (uint32_t i = 1; i < s.nodes.size(); ++i)
+    if ((s.nodes[i].position - p).squaredNorm() < (s.nodes[best].position - p).squaredNorm()) best = i;
+  return best;
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec3>> CurveSkeleton::polylines() const {
+  std::vector<std::vector<Vec3>> out;
+  const PartSkeleton& torso = parts[static_cast<int>(Part::Torso)];
+  for (int p = 0; p < kPartCount; ++p) {
+    std::vector<Vec3> line;
+    for (const SkeletonNode& n : parts[p].nodes) line.push_back(n.position);
+    if (p != static_cast<int>(Part::Torso) && !torso.nodes.empty() && !line.empty())
+      line.push_back(torso.nodes[attach[p]].position);
+    if (line.size() > 1) out.push_back(std::move(line));
+  }
+  return out;
+}
+
+CurveSkeleton extract_curve_skeleton(const Mesh& mesh, const Segmentation& seg, const LevelSetEngine& engine,
+                                     const CurveSkeletonOptions& opt) {
+  if (opt.isolines < 4) throw Error("curve skeleton: need at least 4 isolines per part");
+  CurveSkeleton sk;
+  const std::array<uint32_t, kPartCount> sources = {seg.head_top, seg.hand_tip[0], seg.hand_tip[1], seg.foot_tip[0],
+                                                    seg.foot_tip[1]};
+  tbb::task_group group;
+  for (int p = 0; p < kPartCount; ++p)
+    group.run([&, p] { sk.parts[p] = part_skeleton(mesh, seg, static_cast<Part>(p), sources[p], engine, opt); });
+  group.wait();
+  for (int p = 0; p < kPartCount; ++p)
+    if (sk.parts[p].nodes.size() < 3)
+      throw NotHumanoidError("curve skeleton", "the " + std::string(part_name(static_cast<Part>(p))) +
+                                                   " gave " + std::to_string(sk.parts[p].nodes.size()) +
+                                                   " isoline nodes; it is too small or not a limb");
+  const PartSkeleton& torso = sk.parts[static_cast<int>(Part::Torso)];
+  for (int p = 1; p < kPartCount; ++p) {
+    const PartSkeleton& limb = sk.parts[p];
+    const bool leg = p == static_cast<int>(Part::LeftLeg) || p == static_cast<int>(Part::RightLeg);
+    // Legs hang from the bottom of the torso; arms from the torso node nearest their root.
+    sk.attach[p] = leg ? static_cast<uint32_t>(torso.nodes.size() - 1) : nearest_node(torso, limb.nodes.back().position);
+  }
+  return sk;
+}
+
+}  // namespace bodyskel

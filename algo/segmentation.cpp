@@ -1,0 +1,334 @@
+#include "algo/segmentation.h"
+
+#include "core/error.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bodyskel {
+
+namespace {
+
+constexpr uint32_t kNone = UINT32_MAX;
+constexpr int kLeft = 0, kRight = 1;
+
+Part arm_part(int side) { return side == kLeft ? Part::LeftArm : Part::RightArm; }
+Part leg_part(int side) { return side == kLeft ? Part::LeftLeg : Part::RightLeg; }
+// Canonical +x is the anatomical right.
+int side_of(float x) { return x > 0 ? kRight : kLeft; }
+
+struct SweepRun {
+  LevelSpacing spacing;
+  std::vector<PlaneSection> planes;
+  Sweep sweep;
+  uint32_t plane_of(float value) const {
+    float k = std::round((value - spacing.first) / spacing.step);
+    return static_cast<uint32_t>(std::clamp(k, 0.0f, static_cast<float>(spacing.count - 1)));
+  }
+  uint32_t lifetime(uint32_t c) const {
+    const SweepComponent& comp = sweep.components[c];
+    return (comp.merge_plane == kNone ? spacing.count : comp.merge_plane) - comp.birth_plane;
+  }
+  // First plane at which a and b belong to one component; kNone if never.
+  uint32_t join_plane(uint32_t a, uint32_t b) const {
+    for (uint32_t k = std::max(sweep.components[a].birth_plane, sweep.components[b].birth_plane); k < spacing.count; ++k)
+      if (sweep.owner(a, k) == sweep.owner(b, k)) return k;
+    return kNone;
+  }
+};
+
+SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& dir, uint32_t count, float scale,
+                     const CrossSectionOptions& opt) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const Vec3& p : mesh.positions) {
+    const float s = dir.dot(p);
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  SweepRun run;
+  run.spacing.step = (hi - lo) / static_cast<float>(count);
+  run.spacing.first = lo + 0.5f * run.spacing.step;
+  run.spacing.count = count;
+  const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, dir, run.spacing));
+  run.planes = build_cross_sections(sets, PlaneBasis::for_direction(dir), scale, opt);
+  run.sweep = sweep_components(run.planes, run.spacing.step);
+  return run;
+}
+
+// What the bottom-up sweep says about legs and arms.
+struct VerticalReading {
+  uint32_t leg[2] = {kNone, kNone};
+  uint32_t crotch_plane = kNone;
+  uint32_t arm[2] = {kNone, kNone};
+  std::string problem;  // why the legs were not found; empty when they were
+  bool crotch_ok() const { return problem.empty(); }
+};
+
+VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
+  VerticalReading r;
+  const uint32_t n = run.spacing.count;
+  const auto planes_for = [&](float fraction) { return static_cast<uint32_t>(std::ceil(fraction * n)); };
+  const uint32_t persistent = std::max<uint32_t>(2, planes_for(opt.min_persistence));
+  const auto& comps = run.sweep.components;
+
+  std::vector<uint32_t> feet;
+  for (uint32_t c = 0; c < comps.size(); ++c)
+    if (comps[c].birth_plane < planes_for(0.2f) && run.lifetime(c) >= persistent) feet.push_back(c);
+  std::sort(feet.begin(), feet.end(), [&](uint32_t a, uint32_t b) { return comps[a].volume > comps[b].volume; });
+  if (feet.size() < 2) {
+    r.problem = "the slices show one cross-section at the floor, not two legs";
+    return r;
+  }
+  // A third support as large as a leg: not a biped.
+  if (feet.size() > 2 && comps[feet[2]].volume > 0.5 * comps[feet[1]].volume) {
+    r.problem = "the slices show " + std::to_string(feet.size()) + " separate supports at the floor, not two legs";
+    return r;
+  }
+  const uint32_t a = feet[0], b = feet[1];
+  if (side_of(comps[a].birth_centroid.x()) == side_of(comps[b].birth_centroid.x())) {
+    r.problem = "both supports at the floor lie on one side of the body's mirror plane";
+    return r;
+  }
+  r.leg[side_of(comps[a].birth_centroid.x())] = a;
+  r.leg[side_of(comps[b].birth_centroid.x())] = b;
+  r.crotch_plane = run.join_plane(a, b);
+  const float crotch = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
+  if (crotch < opt.min_crotch || crotch > opt.max_crotch) {
+    r.problem = "the legs merge at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
+                " % of the stature, outside the plausible " +
+                std::to_string(static_cast<int>(std::lround(100 * opt.min_crotch))) + "-" +
+                std::to_string(static_cast<int>(std::lround(100 * opt.max_crotch))) + " %";
+    return r;
+  }
+  // Arms: long-lived components that join the trunk above the crotch; per side the one
+  // that joins last (its fingers joined it before).
+  const uint32_t arm_planes = std::max<uint32_t>(persistent, planes_for(opt.min_arm_length));
+  for (uint32_t c = 0; c < comps.size(); ++c) {
+    const SweepComponent& comp = comps[c];
+    if (c == a || c == b || comp.merge_plane == kNone || comp.merge_plane <= r.crotch_plane) continue;
+    if (run.lifetime(c) < arm_planes) continue;
+    if (run.sweep.owner(comp.merged_into, comp.merge_plane) != run.sweep.owner(a, comp.merge_plane)) continue;
+    uint32_t& best = r.arm[side_of(comp.birth_centroid.x())];
+    if (best == kNone || comp.merge_plane > comps[best].merge_plane) best = c;
+  }
+  return r;
+}
+
+// Lateral sweep from one side's extreme inward: the plane where the hand's component is
+// joined by a part of the body born well after it (not a finger) is the shoulder
+// boundary. Returns the canonical x of that plane, or nullopt.
+std::optional<float> lateral_boundary(const Mesh& mesh, const LevelSetEngine& engine, int side, float stature,
+                                      const SegmentationOptions& opt) {
+  const Vec3 dir = side == kRight ? Vec3(-Vec3::UnitX()) : Vec3(Vec3::UnitX());
+  const SweepRun run = sweep_along(mesh, engine, dir, opt.lateral_planes, stature, opt.sections);
+  const auto& comps = run.sweep.components;
+  if (comps.empty()) return std::nullopt;
+  uint32_t hand = 0;
+  for (uint32_t c = 1; c < comps.size(); ++c)
+    if (comps[c].birth_plane < comps[hand].birth_plane) hand = c;
+  const float arm_span = opt.min_arm_length * stature / run.spacing.step;
+  for (uint32_t k = comps[hand].birth_plane + 1; k < run.spacing.count; ++k) {
+    const uint32_t family = run.sweep.owner(hand, k), before = run.sweep.owner(hand, k - 1);
+    for (uint32_t c = 0; c < comps.size(); ++c) {
+      if (comps[c].birth_plane >= k || run.sweep.owner(c, k) != family || run.sweep.owner(c, k - 1) == before)
+        continue;
+      if (static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span) {
+        const float value = run.spacing.value(k);
+        return side == kRight ? -value : value;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// Labels every vertex from the regions of the planes: the triangles a region's loops run
+// through give their vertices its part (the nearest plane wins); the rest take the part of
+// a labelled mesh neighbour, round by round.
+void label_from_regions(const Mesh& mesh, const SweepRun& run, const std::vector<std::vector<uint8_t>>& region_part,
+                        std::vector<uint8_t>& part) {
+  const uint32_t nv = mesh.vertex_count();
+  std::vector<float> best(nv, std::numeric_limits<float>::infinity());
+  part.assign(nv, kNoPart);
+  for (uint32_t k = 0; k < run.planes.size(); ++k) {
+    const PlaneSection& plane = run.planes[k];
+    for (size_t j = 0; j < plane.regions.size(); ++j) {
+      const uint8_t p = region_part[k][j];
+      if (p == kNoPart) continue;
+      for (uint32_t l : plane.regions[j].loops)
+        for (uint32_t t : plane.loops[l].triangles)
+          for (uint32_t v : mesh.triangles[t]) {
+            const float d = std::abs(mesh.positions[v].z() - plane.value);
+            if (d < best[v]) best[v] = d, part[v] = p;
+          }
+    }
+  }
+  const Csr adjacency = vertex_adjacency(mesh);
+  std::vector<uint8_t> next = part;
+  for (bool changed = true; changed;) {
+    std::atomic<bool> any{false};
+    tbb::parallel_for(uint32_t(0), nv, [&](uint32_t v) {
+      if (part[v] != kNoPart) return;
+      for (uint32_t u : adjacency.row(v))
+        if (part[u] != kNoPart) {
+          next[v] = part[u];
+          any.store(true, std::memory_order_relaxed);
+          return;
+        }
+    });
+    changed = any.load();
+    part = next;
+  }
+}
+
+uint32_t extreme_vertex(const Mesh& mesh, const std::vector<uint8_t>& part, Part p, const Vec3& direction) {
+  uint32_t best = kNone;
+  float best_value = -std::numeric_limits<float>::infinity();
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if (part[v] == static_cast<uint8_t>(p)) {
+      const float s = direction.dot(mesh.positions[v]);
+      if (s > best_value) best_value = s, best = v;
+    }
+  return best;
+}
+
+// The toe: the most forward vertex among the lowest few percent of the leg.
+uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, float floor, float stature) {
+  uint32_t best = kNone;
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if (part[v] == static_cast<uint8_t>(leg) && mesh.positions[v].z() < floor + 0.04f * stature &&
+        (best == kNone || mesh.positions[v].y() > mesh.positions[best].y()))
+      best = v;
+  return best;
+}
+
+}  // namespace
+
+Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine& engine,
+                          const SegmentationOptions& opt) {
+  if (mesh.triangles.empty()) throw NotHumanoidError("segmentation", "the mesh has no triangles");
+  Segmentation seg;
+  float floor = std::numeric_limits<float>::infinity();
+  for (const Vec3& p : mesh.positions) floor = std::min(floor, p.z());
+
+  SweepRun run = sweep_along(mesh, engine, Vec3::UnitZ(), opt.planes, stature, opt.sections);
+  VerticalReading reading = read_vertical(run, opt);
+  seg.crotch_source = "slices";
+  if (!reading.crotch_ok()) {
+    // Maybe a skirt or coat: look for the legs inside it.
+    CrossSectionOptions inner = opt.sections;
+    inner.inner = true;
+    SweepRun inner_run = sweep_along(mesh, engine, Vec3::UnitZ(), opt.planes, stature, inner);
+    VerticalReading inner_reading = read_vertical(inner_run, opt);
+    if (inner_reading.crotch_ok()) {
+      seg.warnings.push_back("the legs are hidden by an outer shell (skirt or coat): they were found inside it");
+      seg.crotch_source = "inner shell";
+      run = std::move(inner_run);
+      reading = inner_reading;
+    }
+  }
+  const uint32_t n = run.spacing.count;
+  if (reading.crotch_ok()) {
+    seg.crotch_z = run.spacing.value(reading.crotch_plane);
+  } else if (opt.hip_height) {
+    // The crotch sits about 5 % of stature below the hip joints.
+    seg.crotch_z = floor + (*opt.hip_height - 0.05f) * stature;
+    seg.crotch_source = "hip height";
+    seg.warnings.push_back(reading.problem + ": legs split below the given hip height");
+  } else if (reading.problem.find("merge at") != std::string::npos ||
+             reading.problem.find("one cross-section") != std::string::npos) {
+    // A skirt or coat may hide the crotch; a sphere or box has no arms either, which
+    // the arm search below catches.
+    seg.crotch_z = floor + opt.proportional_crotch * stature;
+    seg.crotch_source = "proportions";
+    seg.warnings.push_back(reading.problem +
+                           " (a skirt or long coat hides the crotch?): hip height estimated from proportions; "
+                           "pass --hip-height to fix");
+  } else {
+    throw NotHumanoidError("segmentation", reading.problem);
+  }
+  const uint32_t crotch_plane = run.plane_of(seg.crotch_z);
+
+  // Arms: vertical where the sweep found them, lateral otherwise.
+  for (int side : {kLeft, kRight}) {
+    if (reading.crotch_ok() && reading.arm[side] != kNone) {
+      seg.arm_method[side] = ArmMethod::Vertical;
+      seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
+      continue;
+    }
+    std::optional<float> boundary = lateral_boundary(mesh, engine, side, stature, opt);
+    if (!boundary)
+      throw NotHumanoidError("segmentation", std::string("no ") + (side == kLeft ? "left" : "right") +
+                                                 " arm: neither horizontal nor lateral slices cut one off the trunk");
+    seg.arm_method[side] = ArmMethod::Lateral;
+    seg.shoulder_boundary_x[side] = *boundary;
+  }
+
+  // Part of every kept region.
+  const auto& comps = run.sweep.components;
+  uint32_t body = kNone;  // the component everything of the body ends up in
+  if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
+  std::vector<std::vector<uint8_t>> region_part(n);
+  for (uint32_t k = 0; k < n; ++k) {
+    const PlaneSection& plane = run.planes[k];
+    region_part[k].assign(plane.regions.size(), kNoPart);
+    for (size_t j = 0; j < plane.regions.size(); ++j) {
+      const uint32_t c = run.sweep.region_component[k][j];
+      if (c == kNone) continue;
+      const uint32_t owner = run.sweep.owner(c, k);
+      if (body != kNone && run.sweep.owner(c, n - 1) != body) continue;  // a separate object
+      uint8_t p = static_cast<uint8_t>(Part::Torso);
+      for (int side : {kLeft, kRight}) {
+        if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
+          p = static_cast<uint8_t>(leg_part(side));
+        if (seg.arm_method[side] == ArmMethod::Vertical && owner == run.sweep.owner(reading.arm[side], k) &&
+            k < comps[reading.arm[side]].merge_plane)
+          p = static_cast<uint8_t>(arm_part(side));
+      }
+      if (!reading.crotch_ok() && k < crotch_plane) p = static_cast<uint8_t>(leg_part(side_of(plane.regions[j].centroid.x())));
+      region_part[k][j] = p;
+    }
+  }
+  label_from_regions(mesh, run, region_part, seg.vertex_part);
+  // Legs hidden in one region (proportions or hip height): split at the mirror plane.
+  // Lateral arms: everything of the trunk beyond the shoulder boundary, above the crotch.
+  tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
+    const Vec3& p = mesh.positions[v];
+    uint8_t& label = seg.vertex_part[v];
+    if (label == kNoPart) return;
+    if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
+    for (int side : {kLeft, kRight})
+      if (seg.arm_method[side] == ArmMethod::Lateral && p.z() > seg.crotch_z &&
+          (side == kRight ? p.x() > seg.shoulder_boundary_x[side] : p.x() < seg.shoulder_boundary_x[side]) &&
+          (label == static_cast<uint8_t>(Part::Torso)))
+        label = static_cast<uint8_t>(arm_part(side));
+  });
+
+  // End points.
+  for (int side : {kLeft, kRight}) {
+    const Vec3 outward = side == kRight ? Vec3(Vec3::UnitX()) : Vec3(-Vec3::UnitX());
+    const Vec3 tip_dir = seg.arm_method[side] == ArmMethod::Vertical ? Vec3(-Vec3::UnitZ()) : outward;
+    seg.hand_tip[side] = extreme_vertex(mesh, seg.vertex_part, arm_part(side), tip_dir);
+    seg.foot_tip[side] = foot_tip(mesh, seg.vertex_part, leg_part(side), floor, stature);
+    if (seg.hand_tip[side] == kNone || seg.foot_tip[side] == kNone)
+      throw NotHumanoidError("segmentation", std::string("the ") + (side == kLeft ? "left" : "right") +
+                                                 (seg.hand_tip[side] == kNone ? " arm" : " leg") +
+                                                 " has no vertices after labelling");
+  }
+  seg.head_top = extreme_vertex(mesh, seg.vertex_part, Part::Torso, Vec3::UnitZ());
+  if (seg.head_top == kNone) throw NotHumanoidError("segmentation", "no torso vertices after labelling");
+
+  seg.profile.resize(n);
+  for (uint32_t k = 0; k < n; ++k) {
+    SlicePlaneStats& s = seg.profile[k];
+    s.height = run.planes[k].value;
+    s.loops = static_cast<int>(run.planes[k].loops.size());
+    for (const Region& r : run.planes[k].regions)
+      if (r.kept) s.region_areas.push_back(r.area);
+    s.regions = static_cast<int>(s.region_areas.size());
+  }
+  return seg;
+}
+
+}  // namespace bodyskel

@@ -1,0 +1,73 @@
+#include "pipeline/extract.h"
+
+#include "algo/inside_test.h"
+#include "algo/mesh_bvh.h"
+
+#include <chrono>
+
+namespace bodyskel {
+
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTiming>& out) : out_(out), start_(std::chrono::steady_clock::now()) {}
+  void lap(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.push_back({stage, std::chrono::duration<double>(now - start_).count()});
+    start_ = now;
+  }
+
+ private:
+  std::vector<StageTiming>& out_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+std::vector<std::vector<Vec3>> ExtractResult::skeleton_polylines() const {
+  std::vector<std::vector<Vec3>> lines = skeleton.polylines();
+  for (auto& line : lines)
+    for (Vec3& p : line) p = frame.to_input(p);
+  return lines;
+}
+
+ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, const ExtractOptions& opt) {
+  ExtractResult r;
+  StageClock clock(r.timings);
+  r.frame = find_body_frame(mesh, opt.orientation);
+  const Mesh canonical = canonical_copy(mesh, r.frame);
+  clock.lap("orientation");
+
+  SegmentationOptions seg_opt = opt.segmentation;
+  JointOptions joint_opt = opt.joints;
+  if (opt.hip_height) {
+    const float f = opt.hip_height->fraction ? opt.hip_height->value
+                                             : (opt.hip_height->value - r.frame.floor) / r.frame.stature;
+    seg_opt.hip_height = joint_opt.hip_height = f;
+  }
+  r.segmentation = segment_body(canonical, r.frame.stature, engine, seg_opt);
+  clock.lap("segmentation");
+
+  r.skeleton = extract_curve_skeleton(canonical, r.segmentation, engine, opt.skeleton);
+  clock.lap("curve_skeleton");
+
+  std::optional<TriangleBvh> bvh;
+  std::optional<InsideTest> inside;
+  if (opt.refine) {
+    bvh.emplace(canonical);
+    inside.emplace(canonical, *bvh);
+  }
+  JointResult joints = place_joints(canonical, r.frame.stature, r.segmentation, r.skeleton,
+                                    inside ? &*inside : nullptr, joint_opt);
+  r.canonical_joints = joints.joints;
+  for (int j = 0; j < kJointCount; ++j) r.joints.position[j] = r.frame.to_input(joints.joints.position[j]);
+  r.bones_outside = joints.bones_outside;
+  clock.lap("joints");
+
+  r.warnings = r.segmentation.warnings;
+  r.warnings.insert(r.warnings.end(), joints.warnings.begin(), joints.warnings.end());
+  return r;
+}
+
+}  // namespace bodyskel

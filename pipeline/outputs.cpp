@@ -1,0 +1,128 @@
+#include "pipeline/outputs.h"
+
+#include "core/error.h"
+#include "io/file_util.h"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <ostream>
+
+namespace bodyskel {
+
+namespace {
+
+nlohmann::json vec(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  write_atomically(path, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
+}
+
+void write_curve_skeleton(const std::string& dir, const ExtractResult& r) {
+  const auto lines = r.skeleton_polylines();
+  write_atomically(dir + "/curve_skeleton.obj", [&](std::ostream& os) {
+    os << "# bodyskel curve skeleton: one polyline per body part, ending at its attachment\n";
+    size_t base = 1;
+    for (const auto& line : lines) {
+      for (const Vec3& p : line) os << fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
+      os << 'l';
+      for (size_t i = 0; i < line.size(); ++i) os << ' ' << base + i;
+      os << '\n';
+      base += line.size();
+    }
+  });
+  nlohmann::json parts = nlohmann::json::object();
+  for (int p = 0; p < kPartCount; ++p) {
+    const PartSkeleton& part = r.skeleton.parts[p];
+    nlohmann::json nodes = nlohmann::json::array();
+    for (const SkeletonNode& n : part.nodes)
+      nodes.push_back({{"position", vec(r.frame.to_input(n.position))},
+                       {"geodesic", n.distance},
+                       {"perimeter", n.perimeter},
+                       {"closed", n.closed},
+                       {"pieces", n.pieces},
+                       {"radius_mean", n.radius_mean},
+                       {"radius_spread", n.radius_spread}});
+    parts[std::string(part_name(static_cast<Part>(p)))] = {
+        {"source_vertex", part.source}, {"max_geodesic", part.max_distance}, {"nodes", nodes},
+        {"attached_to_torso_node", p == 0 ? nlohmann::json(nullptr) : nlohmann::json(r.skeleton.attach[p])}};
+  }
+  write_json(dir + "/curve_skeleton.json", {{"parts", parts}});
+}
+
+void write_debug(const std::string& dir, const Mesh& mesh, const ExtractResult& r) {
+  // Parts coloured: torso grey, left arm red, right arm green, left leg blue, right leg yellow.
+  static const uint8_t kColors[kPartCount + 1][3] = {
+      {160, 160, 160}, {220, 50, 50}, {50, 180, 60}, {50, 90, 220}, {230, 200, 40}, {0, 0, 0}};
+  write_atomically(dir + "/labels.ply", [&](std::ostream& os) {
+    os << "ply\nformat binary_little_endian 1.0\ncomment bodyskel part labels\n"
+       << "element vertex " << mesh.vertex_count() << "\nproperty float x\nproperty float y\nproperty float z\n"
+       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar part\n"
+       << "element face " << mesh.triangle_count() << "\nproperty list uchar uint vertex_indices\nend_header\n";
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+      os.write(reinterpret_cast<const char*>(mesh.positions[v].data()), 12);
+      const uint8_t part = r.segmentation.vertex_part[v];
+      os.write(reinterpret_cast<const char*>(kColors[std::min<int>(part, kPartCount)]), 3);
+      os.put(static_cast<char>(part));
+    }
+    for (const Tri& t : mesh.triangles) {
+      os.put(3);
+      os.write(reinterpret_cast<const char*>(t.data()), 12);
+    }
+  });
+  const Segmentation& s = r.segmentation;
+  nlohmann::json planes = nlohmann::json::array();
+  for (const SlicePlaneStats& p : s.profile)
+    planes.push_back({{"height", p.height}, {"loops", p.loops}, {"regions", p.regions}, {"areas", p.region_areas}});
+  auto method = [](ArmMethod m) { return m == ArmMethod::Vertical ? "horizontal slices" : "lateral slices"; };
+  write_json(dir + "/slice_profile.json",
+             {{"frame", "canonical: +x anatomical right, +y forward, +z up; heights in input units"},
+              {"floor", r.frame.floor},
+              {"stature", r.frame.stature},
+              {"crotch_height", s.crotch_z},
+              {"crotch_source", s.crotch_source},
+              {"armpit_height", {{"left", s.armpit_z[0]}, {"right", s.armpit_z[1]}}},
+              {"shoulder_boundary_x", {{"left", s.shoulder_boundary_x[0]}, {"right", s.shoulder_boundary_x[1]}}},
+              {"arm_method", {{"left", method(s.arm_method[0])}, {"right", method(s.arm_method[1])}}},
+              {"planes", planes}});
+}
+
+}  // namespace
+
+nlohmann::json joints_json(const Mesh& mesh, const ExtractResult& r) {
+  nlohmann::json joints = nlohmann::json::object(), parents = nlohmann::json::object();
+  for (int j = 0; j < kJointCount; ++j) {
+    const Joint joint = static_cast<Joint>(j);
+    joints[std::string(joint_name(joint))] = vec(r.joints[joint]);
+    if (auto p = joint_parent(joint)) parents[std::string(joint_name(joint))] = std::string(joint_name(*p));
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
+  const std::string units = mesh.meta.unit_name.empty() ? "unspecified" : mesh.meta.unit_name;
+  return {{"joints", joints},
+          {"parents", parents},
+          {"units", units},
+          {"unit_meters", mesh.meta.unit_meters ? nlohmann::json(*mesh.meta.unit_meters) : nlohmann::json(nullptr)},
+          {"up_axis", r.frame.up.name()},
+          {"frame",
+           {{"up", vec(r.frame.rotation.row(2).transpose())},
+            {"forward", vec(r.frame.forward)},
+            {"anatomical_left", vec(r.frame.left)},
+            {"up_source", r.frame.up_source},
+            {"forward_source", r.frame.forward_source},
+            {"stature", r.frame.stature}}},
+          {"source", mesh.meta.source_path},
+          {"bones_outside", r.bones_outside},
+          {"warnings", r.warnings},
+          {"timings", timings}};
+}
+
+void write_outputs(const std::string& out_dir, const Mesh& mesh, const ExtractResult& r, const OutputOptions& opt) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw OutputError(out_dir, "cannot create the output folder: " + ec.message());
+  write_curve_skeleton(out_dir, r);
+  if (opt.debug) write_debug(out_dir, mesh, r);
+  write_json(out_dir + "/joints.json", joints_json(mesh, r));
+}
+
+}  // namespace bodyskel
