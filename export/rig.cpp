@@ -1,6 +1,7 @@
 #include "export/rig.h"
 
 #include "core/error.h"
+#include "export/skin_weights.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -82,6 +83,41 @@ void check_rig_input(const RigInput& rig, std::string_view who) {
     throw Error(w + ": forward direction (" + std::to_string(rig.forward.x()) + ", " +
                 std::to_string(rig.forward.y()) + ", " + std::to_string(rig.forward.z()) +
                 ") is zero or parallel to up " + rig.up.name());
+}
+
+void check_writable(const std::string& path, const RigInput& rig, const SkinWeights* skin) {
+  try {
+    check_rig_input(rig, "cannot write the rig");
+  } catch (const OutputError&) {
+    throw;
+  } catch (const Error& e) {
+    throw OutputError(path, e.what());
+  }
+  if (rig.mesh->triangles.empty()) throw OutputError(path, "cannot write the rig: the mesh has no triangles");
+  if (skin == nullptr) return;
+  const size_t n = rig.mesh->positions.size();
+  if (skin->joint.size() != n || skin->weight.size() != n)
+    throw OutputError(path, "cannot write the rig: skin weights for " + std::to_string(skin->joint.size()) +
+                                " vertices, the mesh has " + std::to_string(n));
+  for (size_t v = 0; v < n; ++v)
+    for (int k = 0; k < 4; ++k)
+      if (skin->joint[v][k] >= kJointCount || !std::isfinite(skin->weight[v][k]) || skin->weight[v][k] < 0.0f)
+        throw OutputError(path, "cannot write the rig: bad skin influence at vertex " + std::to_string(v));
+}
+
+Vec3 joint_offset(const RigInput& rig, Joint j) {
+  const auto parent = joint_parent(j);
+  return parent ? Vec3(rig.joints[j] - rig.joints[*parent]) : rig.joints[j];
+}
+
+std::span<const Joint> child_joints(Joint j) {
+  static const auto children = [] {
+    std::array<std::vector<Joint>, kJointCount> c;
+    for (int i = 0; i < kJointCount; ++i)
+      if (auto p = joint_parent(static_cast<Joint>(i))) c[static_cast<int>(*p)].push_back(static_cast<Joint>(i));
+    return c;
+  }();
+  return children[static_cast<int>(j)];
 }
 
 RigAxes rig_axes(const RigInput& rig) {

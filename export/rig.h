@@ -19,6 +19,8 @@
 
 namespace bodyskel {
 
+struct SkinWeights;  // export/skin_weights.h
+
 // The naming scheme of the joints in the written files, for the tool that will use them.
 //
 // | bodyskel        | Mixamo                      | SMPL                        |
@@ -73,6 +75,18 @@ void check_rig_input(const RigInput& rig, std::string_view who);
 
 // The axes of check_rig_input's valid `rig`.
 RigAxes rig_axes(const RigInput& rig);
+
+// What every writer checks first: check_rig_input, at least one triangle, and, when `skin`
+// is given, one entry per vertex with joints < kJointCount and finite weights. Throws
+// OutputError(path, ...) naming the problem, before anything is written.
+void check_writable(const std::string& path, const RigInput& rig, const SkinWeights* skin = nullptr);
+
+// Position of joint j relative to its parent (the pelvis: relative to the origin): the
+// translation of the joint's node in a rest pose without rotations.
+Vec3 joint_offset(const RigInput& rig, Joint j);
+
+// The children of joint j in the hierarchy, in Joint order.
+std::span<const Joint> child_joints(Joint j);
 
 // Part of vertex v, kNoPart when rig.vertex_part is empty.
 inline uint8_t vertex_part_of(const RigInput& rig, uint32_t v) {

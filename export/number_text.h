@@ -1,0 +1,15 @@
+// Numbers as text for the text writers (Collada, BVH, SVG): locale-independent, and as
+// short as possible, since a dense scan's Collada file holds millions of them.
+#pragma once
+
+#include <string>
+
+namespace bodyskel {
+
+// Appends the shortest text that reads back as exactly `x` (std::to_chars), "-0" as "0".
+void append_number(std::string& out, float x);
+
+// Appends `x` rounded to `decimals` places, trailing zeros dropped ("12.5", "3", "-0.25").
+void append_rounded(std::string& out, double x, int decimals);
+
+}  // namespace bodyskel
