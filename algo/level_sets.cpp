@@ -39,6 +39,7 @@ lk::bs_query kernel_query(const LevelSetPlan& plan) {
   k.dz = q.direction.z();
   k.first = q.spacing.first;
   k.step = q.spacing.step;
+  k.inv_step = 1.0f / q.spacing.step;
   return k;
 }
 
@@ -51,6 +52,8 @@ class TbbLevelSets final : public LevelSetEngine {
     const lk::bs_query kq = kernel_query(plan);
     const uint32_t stride = plan.stride;
     std::vector<uint32_t> table(plan.table_entries());
+    // Fully written before it is read (pass 1 lists, pass 3 reads the listed part).
+    const std::unique_ptr<uint32_t[]> cut(new uint32_t[plan.items]);
     const auto each_chunk = [&](auto pass) {
       tbb::parallel_for(tbb::blocked_range<uint32_t>(0, plan.chunks, 1),
                         [&](const tbb::blocked_range<uint32_t>& r) {
@@ -58,7 +61,7 @@ class TbbLevelSets final : public LevelSetEngine {
                             pass(c, table.data() + size_t(c) * stride);
                         });
     };
-    each_chunk([&](uint32_t c, uint32_t* row) { lk::bs_count_chunk(&kq, c, row); });
+    each_chunk([&](uint32_t c, uint32_t* row) { lk::bs_count_chunk(&kq, c, row, cut.get()); });
 
     std::vector<uint32_t> totals(query.spacing.count);
     tbb::parallel_for(uint32_t(0), query.spacing.count, [&](uint32_t k) {
@@ -69,7 +72,7 @@ class TbbLevelSets final : public LevelSetEngine {
     out.segments.resize(out.level_offsets.back());
     if (out.segments.empty()) return out;
     each_chunk([&](uint32_t c, uint32_t* row) {
-      lk::bs_write_chunk(&kq, c, row, out.level_offsets.data(), out.segments.data());
+      lk::bs_write_chunk(&kq, c, row, cut.get(), out.level_offsets.data(), out.segments.data());
     });
     return out;
   }

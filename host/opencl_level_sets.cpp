@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "host/level_set_plan.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace bodyskel {
@@ -67,6 +68,7 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
     const cl::Buffer* field_arg = query.use_field ? &field : nullptr;
     const cl::Buffer* subset_arg = plan.subset().empty() ? nullptr : &subset;
     cl::Buffer table(ctx, CL_MEM_READ_WRITE, size_t(plan.table_entries()) * sizeof(uint32_t));
+    cl::Buffer cut(ctx, CL_MEM_READ_WRITE, size_t(plan.items) * sizeof(uint32_t));
     std::vector<uint32_t> totals(levels);
     cl::Buffer totals_buf = wrap(ctx, CL_MEM_WRITE_ONLY, totals.data(), totals.size());
 
@@ -75,15 +77,21 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
     const cl::NDRange one(1);
     cl::Kernel count = context_->make_kernel("level_sets_count");
     cl_uint arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg);
-    count.setArg(arg, table);
+    count.setArg(arg++, table);
+    count.setArg(arg, cut);
     queue.enqueueNDRangeKernel(count, cl::NullRange, cl::NDRange(plan.chunks), one);
 
     cl::Kernel scan = context_->make_kernel("level_sets_scan");
     scan.setArg(0, cl_uint(plan.chunks));
-    scan.setArg(1, cl_uint(plan.stride));
+    scan.setArg(1, cl_uint(levels));
     scan.setArg(2, table);
     scan.setArg(3, totals_buf);
-    queue.enqueueNDRangeKernel(scan, cl::NullRange, cl::NDRange(levels), one);
+    // Work-groups of several levels: there may be millions of levels.
+    const size_t group = std::min<size_t>(
+        64, scan.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(context_->device()));
+    queue.enqueueNDRangeKernel(scan, cl::NullRange,
+                               cl::NDRange((size_t(levels) + group - 1) / group * group),
+                               cl::NDRange(group));
     void* mapped = queue.enqueueMapBuffer(totals_buf, CL_TRUE, CL_MAP_READ, 0,
                                           totals.size() * sizeof(uint32_t));
     set_level_offsets(query.spacing, totals, out);
@@ -99,6 +107,7 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
       cl::Kernel write = context_->make_kernel("level_sets_write");
       arg = set_query_args(write, plan, positions, indices, field_arg, subset_arg);
       write.setArg(arg++, table);
+      write.setArg(arg++, cut);
       write.setArg(arg++, offsets);
       write.setArg(arg++, segments);
       queue.enqueueNDRangeKernel(write, cl::NullRange, cl::NDRange(plan.chunks), one);

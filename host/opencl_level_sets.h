@@ -2,7 +2,8 @@
 // scan and write passes of kernels/level_set_triangle.h as three kernels of
 // kernels/level_sets.cl, one work-item per chunk of triangles. Mesh positions, indices,
 // field and the result arrays are zero-copy buffers (CL_MEM_USE_HOST_PTR) over the
-// caller's memory; only the chunks x levels histogram table is device memory.
+// caller's memory; only the chunks x levels histogram table and the list of cut items
+// are device memory.
 //
 // algo/level_sets.h wraps this as a LevelSetEngine; use that unless you need the OpenCL
 // engine by itself.

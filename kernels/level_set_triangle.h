@@ -20,10 +20,12 @@
 // comparisons against v_k, so division rounding never decides a cut.
 //
 // Work is split into chunks of consecutive query items (triangles, or subset entries).
-// Three passes, no atomics: count (each chunk builds its per-level histogram row), scan
-// (each level scans its column over chunks, giving each chunk's first slot inside the
-// level), write (each chunk writes its segments; within a level, chunks and items are in
-// ascending order, so the output is grouped by level then by triangle, deterministically).
+// Three passes, no atomics: count (each chunk builds its per-level histogram row and
+// lists its cut items), scan (each level scans its column over chunks, giving each
+// chunk's first slot inside the level), write (each chunk writes the segments of its
+// listed items; within a level, chunks and items are in ascending order, so the output
+// is grouped by level then by triangle, deterministically). Usually only a small share
+// of the triangles is cut, so the write pass revisits only those.
 #ifndef BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
 #define BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
 
@@ -93,6 +95,7 @@ typedef struct {
   bs_uint stride;                    // histogram row length: levels + 1
   float dx, dy, dz;                  // slicing direction
   float first, step;                 // spacing
+  float inv_step;                    // 1 / step, for estimates only
 } bs_query;
 
 // One triangle with its scalars and the range of levels cutting it.
@@ -134,19 +137,23 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   // Written so that NaN fails too.
   if (!(lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX) || q->levels == 0) return t;
   const bs_int n = (bs_int)q->levels;
-  // Estimates, clamped before the float-to-int conversion; the loops make them exact:
-  // lo = the first k with v_k > lo_s, hi = the last k with v_k <= hi_s.
-  float e_lo = (lo_s - q->first) / q->step + 1.0f;
-  float e_hi = (hi_s - q->first) / q->step;
+  // lo = the first k with v_k > lo_s. The estimate is clamped before the float-to-int
+  // conversion; the loops make it exact (they rarely iterate: only where rounding puts
+  // lo_s next to a level, or where consecutive levels round to the same float).
+  float e_lo = (lo_s - q->first) * q->inv_step + 1.0f;
   e_lo = e_lo < 0.0f ? 0.0f : (e_lo > (float)n ? (float)n : e_lo);
-  e_hi = e_hi < -1.0f ? -1.0f : (e_hi > (float)(n - 1) ? (float)(n - 1) : e_hi);
   bs_int lo = (bs_int)e_lo;
-  bs_int hi = (bs_int)e_hi;
   while (lo > 0 && bs_level_value(q, lo - 1) > lo_s) --lo;
   while (lo < n && bs_level_value(q, lo) <= lo_s) ++lo;
-  while (hi + 1 < n && bs_level_value(q, hi + 1) <= hi_s) ++hi;
-  while (hi >= 0 && bs_level_value(q, hi) > hi_s) --hi;
   t.lo = lo;
+  // Most triangles lie between two levels: then v_lo > hi_s and there is nothing to cut.
+  if (lo == n || bs_level_value(q, lo) > hi_s) return t;
+  // hi = the last k with v_k <= hi_s; at least lo.
+  float e_hi = (hi_s - q->first) * q->inv_step;
+  e_hi = e_hi < (float)lo ? (float)lo : (e_hi > (float)(n - 1) ? (float)(n - 1) : e_hi);
+  bs_int hi = (bs_int)e_hi;
+  while (hi + 1 < n && bs_level_value(q, hi + 1) <= hi_s) ++hi;
+  while (bs_level_value(q, hi) > hi_s) --hi;
   t.hi = hi;
   return t;
 }
@@ -202,23 +209,29 @@ BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
   return q->items - begin < q->chunk ? q->items : begin + q->chunk;
 }
 
-// Pass 1: row[k] = number of segments chunk c has in level k. The row (stride entries)
-// belongs to this chunk alone. Built as a difference array, then prefix-summed;
-// unsigned wrap-around in the differences is harmless.
-BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* row) {
+// Pass 1: row[k] = number of segments chunk c has in level k (k < levels), and
+// row[levels] = how many of its items are cut, listed ascending in cut[first item of
+// the chunk ...]. The row (stride entries) and that part of `cut` belong to this chunk
+// alone. The row is built as a difference array, then prefix-summed; unsigned
+// wrap-around in the differences is harmless.
+BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* row,
+                              BS_GLOBAL bs_uint* cut) {
   for (bs_uint k = 0; k < q->stride; ++k) row[k] = 0;
-  const bs_uint end = bs_chunk_end(q, c);
-  for (bs_uint item = c * q->chunk; item < end; ++item) {
+  const bs_uint begin = c * q->chunk, end = bs_chunk_end(q, c);
+  bs_uint listed = 0;
+  for (bs_uint item = begin; item < end; ++item) {
     const bs_tri t = bs_load_triangle(q, item);
     if (t.hi < t.lo) continue;
     row[t.lo] += 1;
     row[t.hi + 1] -= 1;
+    cut[begin + listed++] = item;
   }
   bs_uint running = 0;
   for (bs_uint k = 0; k < q->levels; ++k) {
     running += row[k];
     row[k] = running;
   }
+  row[q->levels] = listed;
 }
 
 // Pass 2: turns column k of the chunks x stride table into exclusive prefix sums over the
@@ -234,15 +247,16 @@ BS_INLINE bs_uint bs_scan_level(bs_uint k, bs_uint chunks, bs_uint stride,
   return running;
 }
 
-// Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2;
-// level_offsets[k] is where level k starts in `out`.
+// Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2, `cut`
+// as pass 1 left it; level_offsets[k] is where level k starts in `out`.
 BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* cursor,
+                              BS_GLOBAL const bs_uint* cut,
                               BS_GLOBAL const bs_uint* level_offsets,
                               BS_GLOBAL bs_segment* out) {
   for (bs_uint k = 0; k < q->levels; ++k) cursor[k] += level_offsets[k];
-  const bs_uint end = bs_chunk_end(q, c);
-  for (bs_uint item = c * q->chunk; item < end; ++item) {
-    const bs_tri t = bs_load_triangle(q, item);
+  const bs_uint begin = c * q->chunk, listed = cursor[q->levels];
+  for (bs_uint j = 0; j < listed; ++j) {
+    const bs_tri t = bs_load_triangle(q, cut[begin + j]);
     for (bs_int k = t.lo; k <= t.hi; ++k) {
       const bs_uint slot = cursor[k];
       cursor[k] = slot + 1;
