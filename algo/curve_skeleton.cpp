@@ -133,10 +133,14 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Segmentation& seg, Part part,
   for (uint32_t k = 0; k < spacing.count; ++k) {
     if (pieces[k].empty()) continue;
     const Polyline* main = &pieces[k][0];
-    float best = piece_length(*main);
-    for (const Polyline& p : pieces[k])
-      if (float len = piece_length(p); len > best) best = len, main = &p;
+    float best = piece_length(*main), total = 0;
+    for (const Polyline& p : pieces[k]) {
+      const float len = piece_length(p);
+      total += len;
+      if (len > best) best = len, main = &p;
+    }
     out.nodes.push_back(node_of(*main, spacing.value(k), static_cast<uint32_t>(pieces[k].size())));
+    out.nodes.back().total_length = total;
   }
   return out;
 }

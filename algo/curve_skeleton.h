@@ -34,6 +34,8 @@ struct SkeletonNode {
   Vec3 position = Vec3::Zero();  // centroid of the main isoline piece (canonical frame)
   float distance = 0;            // geodesic distance of the isoline from the end point
   float perimeter = 0;           // length of the main piece (closed or not)
+  float total_length = 0;        // length of all pieces: the isoline's whole size, so
+                                 // five finger rings do not read as one thin wrist
   bool closed = false;           // main piece is a closed loop
   uint32_t pieces = 0;           // pieces of the isoline
   // Centrality: mean and standard deviation of |point - centroid| over the main piece.

@@ -3,6 +3,8 @@
 #include "algo/inside_test.h"
 #include "core/error.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 
@@ -25,39 +27,91 @@ struct Chain {
   const Vec3& node(size_t i) const { return part->nodes[i].position; }
   Vec3 at(float s) const {
     s = std::clamp(s, 0.0f, length());
-    size_t i = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
+    const size_t i = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
     if (i == 0) return node(0);
     if (i >= arc.size()) return node(arc.size() - 1);
     const float span = arc[i] - arc[i - 1];
     const float t = span > 0 ? (s - arc[i - 1]) / span : 0.0f;
     return node(i - 1) + t * (node(i) - node(i - 1));
   }
-  size_t index_at(float s) const {
-    size_t best = 0;
-    for (size_t i = 1; i < arc.size(); ++i)
-      if (std::abs(arc[i] - s) < std::abs(arc[best] - s)) best = i;
-    return best;
+  // Arc length of the chain point nearest to p (projected onto the chain's segments).
+  float arc_of(const Vec3& p) const {
+    float best_d = std::numeric_limits<float>::infinity(), best_s = 0;
+    for (size_t i = 0; i + 1 < size(); ++i) {
+      const Vec3 a = node(i), ab = node(i + 1) - a;
+      const float t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f) : 0.0f;
+      const float d = (a + t * ab - p).squaredNorm();
+      if (d < best_d) best_d = d, best_s = arc[i] + t * (arc[i + 1] - arc[i]);
+    }
+    return best_s;
   }
 };
 
-// Perimeter of each node, median-filtered over 3 so one ragged isoline is no minimum.
-std::vector<float> smoothed_perimeter(const PartSkeleton& p) {
+// A straight line fitted to points (principal axis through their mean).
+struct Line {
+  Vec3 point = Vec3::Zero(), dir = Vec3::UnitZ();
+  // The point of the line at canonical height z (the line must not be horizontal).
+  Vec3 at_height(float z) const {
+    if (std::abs(dir.z()) < 1e-3f) return point;
+    return point + (z - point.z()) / dir.z() * dir;
+  }
+};
+
+// Line through the chain nodes with heights in [z_lo, z_hi]; a vertical line through the
+// nearest node when fewer than two qualify.
+Line fit_line(const Chain& chain, float z_lo, float z_hi) {
+  std::vector<Vec3> pts;
+  for (size_t i = 0; i < chain.size(); ++i)
+    if (chain.node(i).z() >= z_lo && chain.node(i).z() <= z_hi) pts.push_back(chain.node(i));
+  Line line;
+  if (pts.size() < 2) {
+    size_t best = 0;
+    for (size_t i = 1; i < chain.size(); ++i)
+      if (std::abs(chain.node(i).z() - 0.5f * (z_lo + z_hi)) < std::abs(chain.node(best).z() - 0.5f * (z_lo + z_hi)))
+        best = i;
+    line.point = chain.node(best);
+    return line;
+  }
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : pts) mean += p;
+  mean /= static_cast<float>(pts.size());
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (const Vec3& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
+  line.point = mean;
+  line.dir = eig.eigenvectors().col(2);
+  if (line.dir.z() < 0) line.dir = -line.dir;
+  return line;
+}
+
+// Node size, median-filtered over 3 so one ragged isoline is no minimum.
+std::vector<float> smoothed_size(const PartSkeleton& p) {
   const size_t n = p.nodes.size();
   std::vector<float> out(n);
   for (size_t i = 0; i < n; ++i) {
-    float a = p.nodes[i > 0 ? i - 1 : i].perimeter, b = p.nodes[i].perimeter, c = p.nodes[i + 1 < n ? i + 1 : i].perimeter;
+    const float a = p.nodes[i > 0 ? i - 1 : i].total_length, b = p.nodes[i].total_length,
+                c = p.nodes[i + 1 < n ? i + 1 : i].total_length;
     out[i] = std::max(std::min(a, b), std::min(std::max(a, b), c));
   }
   return out;
 }
 
-// The narrowest node whose arc length from the end point lies in [lo, hi] (absolute
-// lengths); the window is clamped to the chain.
+// The narrowest isoline (paper 3.3.1 (3)) whose arc length from the end point lies in
+// [lo, hi], counted only past the last isoline that still falls into several pieces near
+// the end point (fingers), so a single finger ring never reads as the wrist.
 size_t narrowest(const Chain& chain, float lo, float hi) {
-  const std::vector<float> per = smoothed_perimeter(*chain.part);
-  size_t best = chain.index_at(0.5f * (lo + hi));
-  for (size_t i = 0; i < chain.size(); ++i)
-    if (chain.arc[i] >= lo && chain.arc[i] <= hi && per[i] < per[best]) best = i;
+  const std::vector<float> size = smoothed_size(*chain.part);
+  size_t first = 0;
+  for (size_t i = 0; i < chain.size() && chain.arc[i] <= hi; ++i)
+    if (chain.part->nodes[i].pieces > 1) first = i + 1;
+  size_t best = SIZE_MAX;
+  for (size_t i = first; i < chain.size(); ++i)
+    if (chain.arc[i] >= lo && chain.arc[i] <= hi && (best == SIZE_MAX || size[i] < size[best])) best = i;
+  if (best == SIZE_MAX) {  // window empty: its middle
+    best = 0;
+    for (size_t i = 1; i < chain.size(); ++i)
+      if (std::abs(chain.arc[i] - 0.5f * (lo + hi)) < std::abs(chain.arc[best] - 0.5f * (lo + hi))) best = i;
+  }
   return best;
 }
 
@@ -65,16 +119,47 @@ struct LimbJoints {
   Vec3 root, middle, narrow, end;  // shoulder/hip, elbow/knee, wrist/ankle, hand/foot
 };
 
-// Narrow joint (wrist, ankle) from the perimeter profile in the window [lo, hi] of
-// stature from the tip; the middle joint at `fraction` of root -> narrow (eq. 6).
-LimbJoints limb_joints(const Chain& chain, float stature, float lo, float hi, float fraction, float end_fraction) {
+// Point of the chain at `fraction` of the way from `from` to `to`, measured along the
+// chain between them.
+Vec3 along(const Chain& chain, const Vec3& from, const Vec3& to, float fraction) {
+  const float a = chain.arc_of(from), b = chain.arc_of(to);
+  return chain.at(a + fraction * (b - a));
+}
+
+LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float stature, const JointOptions& opt) {
   LimbJoints j;
-  const size_t w = narrowest(chain, lo * stature, hi * stature);
-  const float s_narrow = chain.arc[w], s_root = chain.length();
-  j.narrow = chain.node(w);
-  j.root = chain.node(chain.size() - 1);
-  j.middle = chain.at(s_root - fraction * (s_root - s_narrow));
-  j.end = chain.at(end_fraction * s_narrow);
+  // Hand ~0.108 H long: the wrist lies 0.04-0.18 H from the finger tips.
+  const size_t w = narrowest(arm, 0.04f * stature, 0.18f * stature);
+  j.narrow = arm.node(w);
+  const Vec3 root = arm.node(arm.size() - 1);
+  if (seg.arm_method[side] == ArmMethod::Vertical) {
+    // The cut at the armpit leaves the humeral head above it: about 0.04 H higher
+    // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H).
+    j.root = Vec3(root.x(), root.y(), seg.armpit_z[side] + opt.shoulder_above_armpit * stature);
+  } else {
+    j.root = root;
+  }
+  // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.
+  const Vec3 straight = j.root + opt.elbow_fraction * (j.narrow - j.root);
+  j.middle = arm.at(arm.arc_of(straight));
+  j.end = arm.at(0.5f * arm.arc[w]);
+  return j;
+}
+
+LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, float stature, const JointOptions& opt) {
+  LimbJoints j;
+  const float crotch = seg.crotch_z;
+  // Hip joint: on the thigh's axis, hip_above_crotch above the crotch (the femoral head
+  // sits at about 0.53 H, the crotch at about 0.48 H).
+  const Line thigh = fit_line(leg, crotch - 0.18f * stature, crotch - 0.01f * stature);
+  j.root = thigh.at_height(crotch + opt.hip_above_crotch * stature);
+  // Ankle: on the shank's axis at ankle height (malleoli at about 0.04-0.05 H).
+  const Line shank = fit_line(leg, floor + 0.08f * stature, floor + 0.22f * stature);
+  j.narrow = shank.at_height(floor + opt.ankle_height * stature);
+  // Knee: the chain at the middle height, which follows a bent knee.
+  const Vec3 straight = j.root + opt.knee_fraction * (j.narrow - j.root);
+  j.middle = leg.at(leg.arc_of(straight));
+  j.end = leg.at(opt.foot_fraction * leg.arc_of(j.narrow));
   return j;
 }
 
@@ -84,15 +169,15 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
                          const InsideTest* inside, const JointOptions& opt) {
   JointResult out;
   JointPositions& J = out.joints;
+  float floor = std::numeric_limits<float>::infinity();
+  for (const Vec3& p : mesh.positions) floor = std::min(floor, p.z());
   const Chain torso(sk[Part::Torso]);
   const Chain arms[2] = {Chain(sk[Part::LeftArm]), Chain(sk[Part::RightArm])};
   const Chain legs[2] = {Chain(sk[Part::LeftLeg]), Chain(sk[Part::RightLeg])};
 
   for (int side : {kLeft, kRight}) {
-    // Hand ~0.108 H, so the wrist lies 0.06-0.16 H from the finger tips; foot ~0.15 H long
-    // and the ankle sits above its back, 0.08-0.22 H from the toe along the chain.
-    const LimbJoints arm = limb_joints(arms[side], stature, 0.06f, 0.16f, opt.elbow_fraction, 0.5f);
-    const LimbJoints leg = limb_joints(legs[side], stature, 0.08f, 0.22f, opt.knee_fraction, 0.35f);
+    const LimbJoints arm = arm_joints(arms[side], seg, side, stature, opt);
+    const LimbJoints leg = leg_joints(legs[side], seg, floor, stature, opt);
     const bool left = side == kLeft;
     J[left ? Joint::LeftShoulder : Joint::RightShoulder] = arm.root;
     J[left ? Joint::LeftElbow : Joint::RightElbow] = arm.middle;
@@ -104,18 +189,13 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
     J[left ? Joint::LeftFoot : Joint::RightFoot] = leg.end;
   }
   // Torso: head top is its end point; the neck the narrowest isoline 0.08-0.22 H below
-  // it; the pelvis between the hips; the chest at the shoulders' height.
+  // it; the pelvis a little above the middle of the hips; the chest at the shoulders.
   J[Joint::HeadTop] = mesh.positions[sk[Part::Torso].source];
-  const size_t neck = narrowest(torso, 0.08f * stature, 0.22f * stature);
-  J[Joint::Neck] = torso.node(neck);
+  J[Joint::Neck] = torso.node(narrowest(torso, 0.08f * stature, 0.22f * stature));
   J[Joint::Head] = J[Joint::Neck] + opt.head_fraction * (J[Joint::HeadTop] - J[Joint::Neck]);
-  J[Joint::Pelvis] = 0.5f * (J[Joint::LeftHip] + J[Joint::RightHip]);
+  J[Joint::Pelvis] = 0.5f * (J[Joint::LeftHip] + J[Joint::RightHip]) + Vec3(0, 0, opt.pelvis_above_hips * stature);
   const float shoulder_z = 0.5f * (J[Joint::LeftShoulder].z() + J[Joint::RightShoulder].z());
-  size_t chest = 0;
-  for (size_t i = 0; i < torso.size(); ++i)
-    if (std::abs(torso.node(i).z() - shoulder_z) < std::abs(torso.node(chest).z() - shoulder_z)) chest = i;
-  J[Joint::Chest] = torso.node(chest);
-  (void)seg;
+  J[Joint::Chest] = fit_line(torso, shoulder_z - 0.1f * stature, shoulder_z + 0.02f * stature).at_height(shoulder_z);
   (void)inside;
   return out;
 }

@@ -36,6 +36,14 @@ struct JointOptions {
   // Head joint between neck and head top (MakeHuman and Mixamo rigs put the skull base
   // at about 0.35-0.4 of the way).
   float head_fraction = 0.38f;
+  // Heights the cuts cannot see, as fractions of stature (anatomical proportions; see
+  // Winter's table: shoulder 0.818 H, hip joint 0.530 H, ankle 0.039 H):
+  float shoulder_above_armpit = 0.04f;  // shoulder joint above the armpit cut
+  float hip_above_crotch = 0.05f;       // hip joint above the crotch
+  float pelvis_above_hips = 0.01f;      // root joint above the hips' midpoint
+  float ankle_height = 0.045f;          // ankle joint above the floor
+  // Foot joint at this fraction of the toe -> ankle chain, from the toe (ball of foot).
+  float foot_fraction = 0.35f;
   // Manual assists (fractions of stature above the floor), paper 3.3.1 (5).
   std::optional<float> hip_height;
   // Bone samples tested against the surface in the refinement.

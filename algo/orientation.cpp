@@ -90,14 +90,18 @@ int band_pieces(const Mesh& mesh, const std::vector<uint8_t>& in_band) {
   return pieces;
 }
 
-Vec3 band_centroid(const std::vector<Vec3>& pts, const Vec3& up, float lo, float hi) {
-  Vec3 sum = Vec3::Zero();
-  int n = 0;
-  for (const Vec3& p : pts) {
-    float h = up.dot(p);
-    if (h >= lo && h <= hi) sum += p, ++n;
+// Centre of the cross-section curve at height h (length-weighted mean of the slice
+// segments' midpoints). Works on low-poly meshes, where vertex bands may be empty.
+Vec3 section_centre(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float h) {
+  const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, up, LevelSpacing{h, 1.0f, 1}));
+  Vec3d sum = Vec3d::Zero();
+  double length = 0;
+  for (const LevelSegment& s : sets.segments) {
+    const double l = (s.b - s.a).norm();
+    sum += 0.5 * l * (s.a + s.b).cast<double>();
+    length += l;
   }
-  return n ? Vec3(sum / static_cast<float>(n)) : Vec3(Vec3::Zero());
+  return length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
 }
 
 SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const OrientationOptions& opt,
@@ -159,7 +163,7 @@ Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
 
 }  // namespace
 
-BodyFrame find_body_frame(const Mesh& mesh, const OrientationOptions& opt) {
+BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& opt) {
   if (mesh.positions.empty() || mesh.triangles.empty())
     throw NotHumanoidError("orientation", "the mesh has no triangles");
   const std::vector<Vec3> pts = sample_points(mesh);
@@ -187,8 +191,8 @@ BodyFrame find_body_frame(const Mesh& mesh, const OrientationOptions& opt) {
     forward = up.cross(lateral);
     // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
     const float h = frame.stature;
-    const Vec3 feet = band_centroid(pts, up, lo, lo + 0.04f * h);
-    const Vec3 shins = band_centroid(pts, up, lo + 0.07f * h, lo + 0.12f * h);
+    const Vec3 feet = section_centre(mesh, engine, up, lo + 0.02f * h);
+    const Vec3 shins = section_centre(mesh, engine, up, lo + 0.10f * h);
     if ((feet - shins).dot(forward) < 0) forward = -forward;
     frame.forward_source = "feet";
   }

@@ -7,6 +7,7 @@
 // in absolute units.
 #pragma once
 
+#include "algo/level_sets.h"
 #include "core/mesh.h"
 
 #include <Eigen/Core>
@@ -46,9 +47,10 @@ struct BodyFrame {
   float relative_height(const Vec3& canonical) const { return (canonical.z() - floor) / stature; }
 };
 
-// Finds the body frame. Throws NotHumanoidError("orientation", ...) for a mesh that has
+// Finds the body frame; `engine` cuts the two cross-sections (feet, shins) that tell
+// the facing direction. Throws NotHumanoidError("orientation", ...) for a mesh that has
 // no clear up axis (e.g. a sphere or a cube).
-BodyFrame find_body_frame(const Mesh& mesh, const OrientationOptions& options = {});
+BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& options = {});
 
 // The mesh with every position moved to canonical coordinates (same triangles, same
 // vertex order). Parallel.

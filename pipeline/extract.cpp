@@ -35,7 +35,7 @@ std::vector<std::vector<Vec3>> ExtractResult::skeleton_polylines() const {
 ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, const ExtractOptions& opt) {
   ExtractResult r;
   StageClock clock(r.timings);
-  r.frame = find_body_frame(mesh, opt.orientation);
+  r.frame = find_body_frame(mesh, engine, opt.orientation);
   const Mesh canonical = canonical_copy(mesh, r.frame);
   clock.lap("orientation");
 
