@@ -158,15 +158,13 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   return t;
 }
 
-// The point where level value v crosses edge (i, j) of triangle t (local corners), and
-// the edge's key. Computed from the lower vertex index to the higher.
-BS_INLINE bs_ulong bs_edge_point(const bs_query* q, const bs_tri* t, int i, int j, float v,
-                                 float* out) {
-  bs_uint va = t->v[i], vb = t->v[j];
-  float sa = t->s[i], sb = t->s[j];
+// The point where level value v crosses the edge between vertices va and vb (scalars
+// sa, sb), and the edge's key. Computed from the lower vertex index to the higher.
+BS_INLINE bs_ulong bs_edge_point(const bs_query* q, bs_uint va, float sa, bs_uint vb, float sb,
+                                 float v, float* out) {
   if (vb < va) {
-    bs_uint tv = va; va = vb; vb = tv;
-    float ts = sa; sa = sb; sb = ts;
+    const bs_uint tv = va; va = vb; vb = tv;
+    const float ts = sa; sa = sb; sb = ts;
   }
   // In [0, 1] with correctly rounded division; the clamp guards devices without it.
   float f = (v - sa) / (sb - sa);
@@ -185,23 +183,25 @@ BS_INLINE void bs_emit_segment(const bs_query* q, const bs_tri* t, bs_int k,
   const float v = bs_level_value(q, k);
   const int m = (t->s[0] >= v ? 1 : 0) | (t->s[1] >= v ? 2 : 0) | (t->s[2] >= v ? 4 : 0);
   // Exactly one corner differs from the other two: the lone one, above or below.
+  // Rotate the corners (selects, not indexing) so that it comes first: c0, c1, c2.
   const int lone_above = (m == 1 || m == 2 || m == 4);
   const int lm = lone_above ? m : (7 & ~m);
-  const int i = lm == 1 ? 0 : (lm == 2 ? 1 : 2);
-  const int nxt = i == 2 ? 0 : i + 1;
-  const int prv = i == 0 ? 2 : i - 1;
-  // Edge (i, nxt) runs above->below when the lone corner is above; (prv, i) then runs
-  // below->above. A lone corner below swaps the two roles.
-  float pa[3], pb[3];
-  bs_ulong ea, eb;
+  const bs_uint v0 = lm == 1 ? t->v[0] : (lm == 2 ? t->v[1] : t->v[2]);
+  const bs_uint v1 = lm == 1 ? t->v[1] : (lm == 2 ? t->v[2] : t->v[0]);
+  const bs_uint v2 = lm == 1 ? t->v[2] : (lm == 2 ? t->v[0] : t->v[1]);
+  const float s0 = lm == 1 ? t->s[0] : (lm == 2 ? t->s[1] : t->s[2]);
+  const float s1 = lm == 1 ? t->s[1] : (lm == 2 ? t->s[2] : t->s[0]);
+  const float s2 = lm == 1 ? t->s[2] : (lm == 2 ? t->s[0] : t->s[1]);
+  // Edge (c0, c1) runs above->below when c0 is above; (c2, c0) then runs below->above.
+  // A lone corner below swaps the two roles.
+  float p01[3], p20[3];
+  const bs_ulong e01 = bs_edge_point(q, v0, s0, v1, s1, v, p01);
+  const bs_ulong e20 = bs_edge_point(q, v2, s2, v0, s0, v, p20);
   if (lone_above) {
-    ea = bs_edge_point(q, t, i, nxt, v, pa);
-    eb = bs_edge_point(q, t, prv, i, v, pb);
+    BS_STORE_SEGMENT(dst, p01, p20, e01, e20, (bs_uint)k, t->triangle);
   } else {
-    ea = bs_edge_point(q, t, prv, i, v, pa);
-    eb = bs_edge_point(q, t, i, nxt, v, pb);
+    BS_STORE_SEGMENT(dst, p20, p01, e20, e01, (bs_uint)k, t->triangle);
   }
-  BS_STORE_SEGMENT(dst, pa, pb, ea, eb, (bs_uint)k, t->triangle);
 }
 
 BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
