@@ -172,15 +172,27 @@ CapsuleBody make_capsule_body(const CapsuleBodyOptions& options) {
   return body;
 }
 
+CapsuleBody z_up_decimetres(const CapsuleBody& body) {
+  CapsuleBody out = body;
+  const auto map = [](const Vec3& p) { return Vec3(10 * p.x(), -10 * p.z(), 10 * p.y()); };
+  for (Vec3& p : out.mesh.positions) p = map(p);
+  for (Vec3& p : out.joints.position) p = map(p);
+  out.up = SignedAxis{Axis::Z, 1};
+  out.forward = -Vec3::UnitY();
+  out.unit_meters = 0.1;
+  out.unit_name = "decimeter";
+  return out;
+}
+
 RigInput rig_input(const CapsuleBody& body) {
   RigInput rig;
   rig.mesh = &body.mesh;
   rig.joints = body.joints;
   rig.vertex_part = body.part;
-  rig.up = SignedAxis{Axis::Y, 1};
-  rig.forward = Vec3::UnitZ();
-  rig.unit_meters = 1.0;
-  rig.unit_name = "meter";
+  rig.up = body.up;
+  rig.forward = body.forward;
+  rig.unit_meters = body.unit_meters;
+  rig.unit_name = body.unit_name;
   return rig;
 }
 

@@ -9,6 +9,7 @@
 #include "export/rig.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace bodyskel::testing {
@@ -25,11 +26,18 @@ struct CapsuleBody {
   Mesh mesh;
   JointPositions joints;
   std::vector<uint8_t> part;  // Part per vertex
+  SignedAxis up{Axis::Y, 1};
+  Vec3 forward = Vec3::UnitZ();
+  double unit_meters = 1.0;
+  std::string unit_name = "meter";
 };
 
 CapsuleBody make_capsule_body(const CapsuleBodyOptions& options = {});
 
-// A RigInput viewing `body` (which must outlive it): +y up, facing +z, metres.
+// The same body in another frame: +z up, facing -y, decimetres (p' = 10 (x, -z, y)).
+CapsuleBody z_up_decimetres(const CapsuleBody& body);
+
+// A RigInput viewing `body` (which must outlive it), with its frame and unit.
 RigInput rig_input(const CapsuleBody& body);
 
 }  // namespace bodyskel::testing
