@@ -21,10 +21,24 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+# Node.js with npm, for the Khronos glTF Validator the export tests run. Any install
+# with an npm on PATH will do (e.g. NodeSource's nodejs, which bundles npm); otherwise
+# Debian's.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
 if ((${#missing[@]})); then
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The glTF Validator itself (npm package gltf-validator, pinned by the lock file), into
+# tests/export/node_modules where tests/export/validate_gltf.js looks for it.
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ ! -f "$ROOT/tests/export/node_modules/gltf-validator/package.json" ] ||
+   [ "$ROOT/tests/export/package-lock.json" -nt "$ROOT/tests/export/node_modules/.package-lock.json" ]; then
+  npm ci --prefix "$ROOT/tests/export" --no-audit --no-fund --loglevel=error
 fi
