@@ -27,14 +27,13 @@ MeshStats mesh_stats(const Mesh& mesh) {
       ++s.components;
     }
 
-  // Edge multiplicities: sorted keys, run lengths. Edges of repeated vertices are no edges.
+  // Edge multiplicities: sorted keys, run lengths. A face with a repeated vertex is no
+  // surface: none of its edges count.
   std::vector<uint64_t> edges(3 * nt);
   tbb::parallel_for(size_t(0), nt, [&](size_t t) {
     const Tri& f = mesh.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = f[k], b = f[(k + 1) % 3];
-      edges[3 * t + k] = a == b ? UINT64_MAX : edge_key(a, b);
-    }
+    const bool repeated = f[0] == f[1] || f[1] == f[2] || f[0] == f[2];
+    for (int k = 0; k < 3; ++k) edges[3 * t + k] = repeated ? UINT64_MAX : edge_key(f[k], f[(k + 1) % 3]);
   });
   tbb::parallel_sort(edges.begin(), edges.end());
   for (size_t i = 0; i < edges.size() && edges[i] != UINT64_MAX;) {

@@ -75,10 +75,10 @@ void parse_chunk(const char* begin, const char* end, ObjChunk& out) {
           p = skip_blanks(p, eol);
           if (p == eol) break;
           int64_t idx = 0;
-          if (!next_number(p, eol, idx) || idx == 0) {
+          const bool parsed = next_number(p, eol, idx);
+          if (!parsed || idx == 0) {
             out.failed = true;
-            out.error = idx == 0 && p < eol && *p == '0' ? "face index 0 (OBJ indices start at 1)"
-                                                         : "face corner is not an index";
+            out.error = parsed ? "face index 0 (OBJ indices start at 1)" : "face corner is not an index";
             return;
           }
           while (p < eol && !is_blank(*p)) ++p;  // "/t/n" part

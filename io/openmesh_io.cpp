@@ -324,6 +324,19 @@ Expected check_off(const std::string& path, const std::string& text) {
   if (e.vertices > size / 6 || e.faces > size / 8 || e.vertices * 6 + e.faces * 8 > size)
     throw InputError(path, "truncated OFF: header declares " + std::to_string(e.vertices) + " vertices and " +
                                std::to_string(e.faces) + " faces, more than the file can hold");
+  // OpenMesh reads past the end when the body is short (and makes faces of whatever
+  // memory it finds), so count: every vertex has 3 numbers, every face at least 4.
+  uint64_t tokens = 0;
+  bool in_token = false;
+  for (char c : text) {
+    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r';
+    if (!space && !in_token) ++tokens;
+    in_token = !space;
+  }
+  const uint64_t header_tokens = 4;  // keyword and the three counts
+  if (tokens < header_tokens + 3 * e.vertices + 4 * e.faces)
+    throw InputError(path, "truncated OFF: header declares " + std::to_string(e.vertices) + " vertices and " +
+                               std::to_string(e.faces) + " faces, the file has too few numbers for them");
   e.known = true;
   return e;
 }
