@@ -8,6 +8,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <charconv>
 
 namespace bodyskel {
 
@@ -62,6 +63,18 @@ MeshStats mesh_stats(const Mesh& mesh) {
   return s;
 }
 
+namespace {
+// A float as the double with the float's shortest decimal spelling, so JSON shows
+// 0.824623, not 0.8246229887008667.
+double short_float(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  double d = 0.0;
+  std::from_chars(buf, r.ptr, d);
+  return d;
+}
+}  // namespace
+
 nlohmann::json to_json(const MeshStats& s, const MeshMetadata& meta) {
   nlohmann::json j;
   j["file"] = meta.source_path;
@@ -69,9 +82,9 @@ nlohmann::json to_json(const MeshStats& s, const MeshMetadata& meta) {
   j["vertices"] = s.vertices;
   j["triangles"] = s.triangles;
   if (s.vertices > 0) {
-    j["bounding_box"] = {{"min", {s.box.lo.x(), s.box.lo.y(), s.box.lo.z()}},
-                         {"max", {s.box.hi.x(), s.box.hi.y(), s.box.hi.z()}},
-                         {"diagonal", s.box.diagonal()}};
+    j["bounding_box"] = {{"min", {short_float(s.box.lo.x()), short_float(s.box.lo.y()), short_float(s.box.lo.z())}},
+                         {"max", {short_float(s.box.hi.x()), short_float(s.box.hi.y()), short_float(s.box.hi.z())}},
+                         {"diagonal", short_float(s.box.diagonal())}};
   } else {
     j["bounding_box"] = nullptr;
   }

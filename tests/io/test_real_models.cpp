@@ -89,6 +89,16 @@ TEST(RealCollada, CesiumManMatchesItsObj) {
     worst_same_order = std::max(worst_same_order, double((dae.positions[v] - obj.positions[v]).norm()));
   EXPECT_LE(worst_same_order, tol);
   for (uint32_t t = 0; t < dae.triangle_count(); ++t) EXPECT_EQ(dae.triangles[t], obj.triangles[t]) << t;
+
+  // What `bodyskel info --json` reports for it.
+  const nlohmann::json j = to_json(mesh_stats(dae), dae.meta);
+  EXPECT_EQ(j["format"], "dae");
+  EXPECT_EQ(j["vertices"], 2338);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["up_axis"], "+z");
+  EXPECT_EQ(j["units"]["name"], "meter");
+  EXPECT_EQ(j["units"]["meters"], 1.0);
+  EXPECT_TRUE(to_json(mesh_stats(obj), obj.meta)["up_axis"].is_null());
 }
 
 }  // namespace
