@@ -1,1 +1,1 @@
-set(TEST_DEPS bodyskel_algo bodyskel_host)
+set(TEST_DEPS bodyskel_algo bodyskel_host bodyskel_io)

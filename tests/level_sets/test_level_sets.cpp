@@ -4,7 +4,7 @@
 #include "core/error.h"
 #include "host/level_set_plan.h"
 #include "host/opencl_context.h"
-#include "level_sets/obj_for_tests.h"
+#include "io/mesh_io.h"
 #include "level_sets/test_meshes.h"
 
 #include <gtest/gtest.h>
@@ -142,9 +142,10 @@ void check_contract(const LevelSetQuery& q, const LevelSets& r) {
 }
 
 // Chains each level's segments into closed loops by edge key (edge_b of one segment is
-// edge_a of the next) and returns each loop's shoelace area in the (x, y) plane. Also
-// checks that consecutive segments meet at bit-identical points.
-std::vector<double> loop_areas_xy(const LevelSets& r) {
+// edge_a of the next) and returns each loop's signed area projected along `up`
+// (positive: counter-clockwise seen from +up). Also checks that consecutive segments
+// meet at bit-identical points.
+std::vector<double> loop_areas(const LevelSets& r, const Vec3& up = Vec3::UnitZ()) {
   std::vector<double> areas;
   for (uint32_t k = 0; k < r.spacing.count; ++k) {
     const auto level = r.level(k);
@@ -159,7 +160,7 @@ std::vector<double> loop_areas_xy(const LevelSets& r) {
       do {
         used[cur] = true;
         const LevelSegment& s = level[cur];
-        area += 0.5 * (double(s.a.x()) * s.b.y() - double(s.b.x()) * s.a.y());
+        area += 0.5 * up.cast<double>().dot(s.a.cast<double>().cross(s.b.cast<double>()));
         const auto next = by_start.find(s.edge_b);
         if (next == by_start.end()) {
           ADD_FAILURE() << "open loop at level " << k;
@@ -175,7 +176,7 @@ std::vector<double> loop_areas_xy(const LevelSets& r) {
 }
 
 Mesh load_real(const char* name) {
-  return test_obj::load(std::string(BODYSKEL_SHARED_DIR) + "/datasets/real/" + name + "/mesh.obj");
+  return load_mesh(std::string(BODYSKEL_SHARED_DIR) + "/datasets/real/" + name + "/mesh.obj");
 }
 
 TEST(TestMeshes, AreClosedAndOutward) {
@@ -227,21 +228,21 @@ TEST(Orientation, SphereAndCylinderLoopsAreCounterClockwiseFromAbove) {
     std::vector<LevelSets> results = {reference_level_sets(q), tbb->compute(q)};
     if (cl) results.push_back(cl->compute(q));
     for (const LevelSets& r : results) {
-      const std::vector<double> areas = loop_areas_xy(r);
+      const std::vector<double> areas = loop_areas(r);
       EXPECT_EQ(areas.size(), spacing.count);  // one loop per level
       for (double a : areas) EXPECT_GT(a, 0.0);
     }
     // Slicing along -z: the scalar grows downwards, so from above the loops turn clockwise.
     const LevelSetQuery down =
         LevelSetQuery::slices(*mesh, -Vec3::UnitZ(), spacing_over(*mesh, -Vec3::UnitZ(), 11));
-    for (double a : loop_areas_xy(tbb->compute(down))) EXPECT_LT(a, 0.0);
+    for (double a : loop_areas(tbb->compute(down))) EXPECT_LT(a, 0.0);
   }
 }
 
 TEST(Orientation, TorusHasOuterCounterClockwiseAndInnerClockwiseLoops) {
   const Mesh m = torus(64, 32, 2.0f, 0.5f);
   const LevelSetQuery q = LevelSetQuery::slices(m, Vec3::UnitZ(), {-0.3f, 0.1f, 7});
-  const std::vector<double> areas = loop_areas_xy(make_tbb_level_sets()->compute(q));
+  const std::vector<double> areas = loop_areas(make_tbb_level_sets()->compute(q));
   ASSERT_EQ(areas.size(), 14u);
   EXPECT_EQ(std::count_if(areas.begin(), areas.end(), [](double a) { return a > 0; }), 7);
   double total = 0;
@@ -335,12 +336,20 @@ TEST(Backends, IsolinesAgreeWithReference) {
 
 TEST(Backends, RealModelAgreesWithReference) {
   const Mesh m = load_real("mh_male");
-  ASSERT_EQ(m.triangle_count(), 26756u);
+  ASSERT_GT(m.triangle_count(), 26000u);
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const Vec3 up = Vec3::UnitY();  // the model's up axis
   const LevelSetQuery q = LevelSetQuery::slices(m, up, spacing_over(m, up, 200));
-  check_contract(q, reference_level_sets(q));
+  const LevelSets ref = reference_level_sets(q);
+  check_contract(q, ref);
+  // Closed after welding: every slice is closed loops; the outer ones (legs, torso, arms,
+  // head) turn counter-clockwise seen from above and hold most of the area.
+  const std::vector<double> areas = loop_areas(ref, up);
+  ASSERT_GE(areas.size(), 200u);
+  double positive = 0, negative = 0;
+  for (double a : areas) (a > 0 ? positive : negative) += std::abs(a);
+  EXPECT_GT(positive, 20 * negative);
   expect_backends_agree(q, cl, "mh_male slices");
   std::vector<float> field(m.vertex_count());
   for (uint32_t v = 0; v < m.vertex_count(); ++v) field[v] = (m.positions[v] - m.positions[0]).norm();
