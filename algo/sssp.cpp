@@ -26,12 +26,13 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Throws unless g is a well-formed CSR with finite, non-negative weights: the bucket
 // arithmetic of delta-stepping relies on relaxations never lowering a bucket index.
-void check_graph(const EdgeGraph& g, const char* who) {
+// Returns the largest weight (0 without edges).
+float check_graph(const EdgeGraph& g, const char* who) {
   const std::string prefix = std::string(who) + ": malformed EdgeGraph: ";
   if (g.offsets.empty()) {
     if (!g.targets.empty() || !g.weights.empty())
       throw Error(prefix + "edges without offsets (offsets needs vertex_count() + 1 entries)");
-    return;
+    return 0.0f;
   }
   const size_t edges = g.targets.size();
   if (g.weights.size() != edges)
@@ -41,23 +42,29 @@ void check_graph(const EdgeGraph& g, const char* who) {
     throw Error(prefix + "offsets must start at 0 and end at targets.size() (" + std::to_string(edges) + ")");
   const uint32_t n = g.vertex_count();
   std::atomic<bool> bad_offsets{false}, bad_target{false}, bad_weight{false};
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t v = r.begin(); v != r.end(); ++v) {
-      const uint32_t lo = g.offsets[v], hi = g.offsets[v + 1];
-      if (lo > hi || hi > edges) {
-        bad_offsets.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      for (uint32_t e = lo; e < hi; ++e) {
-        if (g.targets[e] >= n) bad_target.store(true, std::memory_order_relaxed);
-        const float w = g.weights[e];
-        if (!(w >= 0.0f) || !std::isfinite(w)) bad_weight.store(true, std::memory_order_relaxed);
-      }
-    }
-  });
+  const float max_weight = tbb::parallel_reduce(
+      tbb::blocked_range<uint32_t>(0, n, 4096), 0.0f,
+      [&](const tbb::blocked_range<uint32_t>& r, float top) {
+        for (uint32_t v = r.begin(); v != r.end(); ++v) {
+          const uint32_t lo = g.offsets[v], hi = g.offsets[v + 1];
+          if (lo > hi || hi > edges) {
+            bad_offsets.store(true, std::memory_order_relaxed);
+            continue;
+          }
+          for (uint32_t e = lo; e < hi; ++e) {
+            if (g.targets[e] >= n) bad_target.store(true, std::memory_order_relaxed);
+            const float w = g.weights[e];
+            if (!(w >= 0.0f) || !std::isfinite(w)) bad_weight.store(true, std::memory_order_relaxed);
+            top = std::max(top, w);
+          }
+        }
+        return top;
+      },
+      [](float a, float b) { return std::max(a, b); });
   if (bad_offsets) throw Error(prefix + "offsets are not non-decreasing");
   if (bad_target) throw Error(prefix + "a target is >= vertex_count() (" + std::to_string(n) + ")");
   if (bad_weight) throw Error(prefix + "a weight is negative, NaN or infinite (shortest paths need finite weights >= 0)");
+  return max_weight;
 }
 
 void check_sources(const EdgeGraph& g, std::span<const uint32_t> sources, const char* who) {
@@ -87,10 +94,11 @@ inline bool atomic_lower(float& dist, float nd) {
 // equals this bucket" check, so no second bucket expression can disagree with push().
 class DeltaStepper {
  public:
-  DeltaStepper(const EdgeGraph& g, float delta)
+  DeltaStepper(const EdgeGraph& g, float delta, float max_weight)
       : g_(g), delta_(delta), inv_delta_(1.0 / static_cast<double>(delta)), dist_(g.vertex_count(), kInf) {
     const uint32_t n = g.vertex_count();
     has_heavy_.assign(n, 0);
+    if (max_weight <= delta) return;  // all edges light (the usual case on a mesh)
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
       for (uint32_t v = r.begin(); v != r.end(); ++v)
         for (uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
@@ -245,8 +253,14 @@ class DeltaStepper {
 
 float EdgeGraph::mean_weight() const {
   if (weights.empty()) return 0.0f;
-  return static_cast<float>(std::accumulate(weights.begin(), weights.end(), 0.0) /
-                            static_cast<double>(weights.size()));
+  // Deterministic split and order: the automatic delta is the same on every run.
+  const double sum = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<size_t>(0, weights.size(), 1 << 16), 0.0,
+      [&](const tbb::blocked_range<size_t>& r, double acc) {
+        return std::accumulate(weights.begin() + r.begin(), weights.begin() + r.end(), acc);
+      },
+      std::plus<>());
+  return static_cast<float>(sum / static_cast<double>(weights.size()));
 }
 
 EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep) {
@@ -331,7 +345,7 @@ std::vector<float> dijkstra(const EdgeGraph& g, std::span<const uint32_t> source
 
 std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const uint32_t> sources,
                                   const DeltaSteppingOptions& opt) {
-  check_graph(g, "delta_stepping");
+  const float max_weight = check_graph(g, "delta_stepping");
   check_sources(g, sources, "delta_stepping");
   if (!(opt.delta >= 0.0f))
     throw Error("delta_stepping: delta is " + std::to_string(opt.delta) + " (use > 0, or 0 for automatic)");
@@ -346,7 +360,7 @@ std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const uint32_t> 
   }
   // Isolated: while this call waits on its own loops, its threads take no unrelated
   // task (such as a sibling part's whole SSSP) that would hold up this one.
-  return tbb::this_task_arena::isolate([&] { return DeltaStepper(g, delta).run(sources); });
+  return tbb::this_task_arena::isolate([&] { return DeltaStepper(g, delta, max_weight).run(sources); });
 }
 
 }  // namespace bodyskel
