@@ -119,9 +119,14 @@ void build_regions(PlaneSection& plane, float scale, const CrossSectionOptions& 
   const size_t n = plane.loops.size();
   std::vector<uint8_t> dropped(n, 0);
   if (opt.inner)
-    for (size_t a = 0; a < n; ++a)
-      for (size_t b = 0; b < n && !dropped[a]; ++b)
-        if (a != b && contains(plane.loops[a], plane.loops[b])) dropped[a] = 1;
+    for (size_t a = 0; a < n; ++a) {
+      // An outer shell is dropped only when what it holds fills a good part of it (legs in
+      // a skirt); a small cavity inside a body loop (the mouth) is no reason.
+      float held = 0;
+      for (size_t b = 0; b < n; ++b)
+        if (a != b && contains(plane.loops[a], plane.loops[b])) held += plane.loops[b].area;
+      dropped[a] = held >= opt.inner_fill * plane.loops[a].area;
+    }
   std::vector<uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
   for (size_t a = 0; a < n; ++a)

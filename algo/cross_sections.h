@@ -41,6 +41,10 @@ struct CrossSectionOptions {
   float max_gap = 0.04f;
   // Drop loops that contain other loops instead of merging them (see above).
   bool inner = false;
+  // In inner mode, a loop is an outer shell when the loops inside it cover at least this
+  // fraction of its area (legs fill a good part of a skirt's loop; a mouth cavity does not
+  // fill a head's).
+  float inner_fill = 0.2f;
 };
 
 struct Loop {

@@ -163,6 +163,28 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, fl
   return j;
 }
 
+// The neck (paper 3.3.1 (3)): the thinnest horizontal cross-section of the torso above
+// the armpits and below the head (geodesic isolines from the head top run across a flat
+// or hair-covered head instead of down it, so the horizontal slices are the steadier
+// profile). Its region's centre at that height.
+Vec3 neck_from_slices(const Segmentation& seg, float head_top_z, float stature) {
+  const float lo = std::max(seg.armpit_z[kLeft], seg.armpit_z[kRight]) + 0.02f * stature;
+  const float hi = head_top_z - 0.06f * stature;
+  size_t best = SIZE_MAX;
+  for (size_t k = 1; k + 1 < seg.profile.size(); ++k) {
+    const SlicePlaneStats& p = seg.profile[k];
+    if (p.height < lo || p.height > hi || p.region_areas.empty()) continue;
+    // Median of three planes, so one ragged slice is no minimum.
+    auto area = [&](size_t i) { return seg.profile[i].region_areas.empty() ? 0.0f : seg.profile[i].region_areas[0]; };
+    const float a = area(k - 1), b = area(k), c = area(k + 1);
+    const float m = std::max(std::min(a, b), std::min(std::max(a, b), c));
+    if (best == SIZE_MAX || m < area(best)) best = k;
+  }
+  if (best == SIZE_MAX) throw NotHumanoidError("joints", "no cross-section between the armpits and the head top");
+  const SlicePlaneStats& p = seg.profile[best];
+  return Vec3(p.region_centroids[0].x(), p.region_centroids[0].y(), p.height);
+}
+
 }  // namespace
 
 JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& seg, const CurveSkeleton& sk,
@@ -188,14 +210,18 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
     J[left ? Joint::LeftAnkle : Joint::RightAnkle] = leg.narrow;
     J[left ? Joint::LeftFoot : Joint::RightFoot] = leg.end;
   }
-  // Torso: head top is its end point; the neck the narrowest isoline 0.08-0.22 H below
-  // it; the pelvis a little above the middle of the hips; the chest at the shoulders.
+  // Torso: head top is its end point; the neck the thinnest horizontal cross-section
+  // between the armpits and the head; the pelvis a little above the middle of the hips;
+  // the chest on the torso chain at the armpits' height.
   J[Joint::HeadTop] = mesh.positions[sk[Part::Torso].source];
-  J[Joint::Neck] = torso.node(narrowest(torso, 0.08f * stature, 0.22f * stature));
+  J[Joint::Neck] = neck_from_slices(seg, J[Joint::HeadTop].z(), stature);
   J[Joint::Head] = J[Joint::Neck] + opt.head_fraction * (J[Joint::HeadTop] - J[Joint::Neck]);
   J[Joint::Pelvis] = 0.5f * (J[Joint::LeftHip] + J[Joint::RightHip]) + Vec3(0, 0, opt.pelvis_above_hips * stature);
-  const float shoulder_z = 0.5f * (J[Joint::LeftShoulder].z() + J[Joint::RightShoulder].z());
-  J[Joint::Chest] = fit_line(torso, shoulder_z - 0.1f * stature, shoulder_z + 0.02f * stature).at_height(shoulder_z);
+  const float armpit_z = 0.5f * (seg.armpit_z[kLeft] + seg.armpit_z[kRight]);
+  size_t chest = 0;
+  for (size_t i = 1; i < torso.size(); ++i)
+    if (std::abs(torso.node(i).z() - armpit_z) < std::abs(torso.node(chest).z() - armpit_z)) chest = i;
+  J[Joint::Chest] = torso.node(chest);
   (void)inside;
   return out;
 }

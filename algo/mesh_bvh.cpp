@@ -60,34 +60,57 @@ struct NodeBounds {
   }
 };
 
-struct Bin {
-  Aabb box;
-  uint32_t count = 0;
+constexpr int kMaxBins = 64;
+
+// SAH bins of the three axes. Only the first `n` of each axis are used, and only those
+// are initialised: nodes are many and small, so clearing all 64 would dominate.
+struct Bins {
+  struct Bin {
+    Vec3 lo, hi;  // Eigen leaves these uninitialised by default
+    uint32_t count;
+  };
+  Bin bin[3][kMaxBins];
+  int n;
+  explicit Bins(int bins) : n(bins) {
+    for (auto& axis : bin)
+      for (int i = 0; i < n; ++i) axis[i] = {Vec3::Constant(kInf), Vec3::Constant(-kInf), 0};
+  }
+  void add(const Bins& o) {
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < n; ++i) {
+        bin[k][i].lo = bin[k][i].lo.cwiseMin(o.bin[k][i].lo);
+        bin[k][i].hi = bin[k][i].hi.cwiseMax(o.bin[k][i].hi);
+        bin[k][i].count += o.bin[k][i].count;
+      }
+  }
+};
+
+// A triangle as the builder sees it: padded box and id, moved (not indexed) while
+// partitioning, so every pass over a node reads memory in order.
+struct PrimRef {
+  Vec3 lo;
+  uint32_t id;
+  Vec3 hi;
+  Vec3 centroid() const { return 0.5f * (lo + hi); }
 };
 
 class Builder {
  public:
   Builder(const Mesh& mesh, const BvhOptions& options, float pad)
-      : options_(options), ids_(mesh.triangle_count()), prim_box_(mesh.triangle_count()),
-        centroid_(mesh.triangle_count()) {
-    const uint32_t n = mesh.triangle_count();
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const auto& r) {
+      : options_(options), refs_(mesh.triangle_count()) {
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.triangle_count(), 4096), [&](const auto& r) {
       for (uint32_t t = r.begin(); t != r.end(); ++t) {
         Aabb b;
         for (uint32_t v : mesh.triangles[t]) b.extend(mesh.positions[v]);
-        b.lo.array() -= pad;
-        b.hi.array() += pad;
-        prim_box_[t] = b;
-        centroid_[t] = b.center();
-        ids_[t] = t;
+        refs_[t] = {b.lo - Vec3::Constant(pad), t, b.hi + Vec3::Constant(pad)};
       }
     });
   }
 
   void build() {
-    if (ids_.empty()) return;
+    if (refs_.empty()) return;
     nodes_.grow_by(1);
-    build_node(0, 0, static_cast<uint32_t>(ids_.size()), 0);
+    build_node(0, 0, static_cast<uint32_t>(refs_.size()), 0);
   }
 
   // Depth-first renumbering: makes the layout independent of task scheduling and puts
@@ -122,17 +145,26 @@ class Builder {
     return out;
   }
 
-  std::vector<uint32_t>& ids() { return ids_; }
+  // Triangle ids in leaf order.
+  std::vector<uint32_t> leaf_ids() const {
+    std::vector<uint32_t> ids(refs_.size());
+    tbb::parallel_for(size_t(0), refs_.size(), [&](size_t i) { ids[i] = refs_[i].id; });
+    return ids;
+  }
 
  private:
   NodeBounds bounds_of(uint32_t begin, uint32_t end) const {
     auto body = [&](uint32_t b, uint32_t e, NodeBounds acc) {
+      Vec3 lo = acc.box.lo, hi = acc.box.hi, clo = acc.centroids.lo, chi = acc.centroids.hi;
       for (uint32_t i = b; i < e; ++i) {
-        const uint32_t t = ids_[i];
-        acc.box = merged(acc.box, prim_box_[t]);
-        acc.centroids.extend(centroid_[t]);
+        const PrimRef& r = refs_[i];
+        lo = lo.cwiseMin(r.lo);
+        hi = hi.cwiseMax(r.hi);
+        const Vec3 c = r.centroid();
+        clo = clo.cwiseMin(c);
+        chi = chi.cwiseMax(c);
       }
-      return acc;
+      return NodeBounds{{lo, hi}, {clo, chi}};
     };
     if (end - begin < kParallelBinMin) return body(begin, end, {});
     return tbb::parallel_reduce(
@@ -153,30 +185,29 @@ class Builder {
     }
   };
 
-  using Bins = std::array<std::array<Bin, 64>, 3>;
-
-  Bins bin_all(const Binning& g, uint32_t begin, uint32_t end) const {
-    auto body = [&](uint32_t b, uint32_t e, Bins acc) {
+  // Fills bins (constructed for g.bins) from refs[begin, end).
+  void bin_all(const Binning& g, uint32_t begin, uint32_t end, Bins& bins) const {
+    auto body = [&](uint32_t b, uint32_t e, Bins& acc) {
       for (uint32_t i = b; i < e; ++i) {
-        const uint32_t t = ids_[i];
+        const PrimRef& r = refs_[i];
+        const Vec3 c = r.centroid();
         for (int k = 0; k < 3; ++k) {
-          Bin& bin = acc[k][g.bin(centroid_[t], k)];
-          bin.box = merged(bin.box, prim_box_[t]);
+          Bins::Bin& bin = acc.bin[k][g.bin(c, k)];
+          bin.lo = bin.lo.cwiseMin(r.lo);
+          bin.hi = bin.hi.cwiseMax(r.hi);
           ++bin.count;
         }
       }
-      return acc;
     };
-    if (end - begin < kParallelBinMin) return body(begin, end, Bins{});
-    return tbb::parallel_reduce(
-        tbb::blocked_range<uint32_t>(begin, end, kParallelBinMin / 4), Bins{},
-        [&](const auto& r, Bins acc) { return body(r.begin(), r.end(), acc); },
-        [&](Bins a, const Bins& b) {
-          for (int k = 0; k < 3; ++k)
-            for (int i = 0; i < g.bins; ++i) {
-              a[k][i].box = merged(a[k][i].box, b[k][i].box);
-              a[k][i].count += b[k][i].count;
-            }
+    if (end - begin < kParallelBinMin) return body(begin, end, bins);
+    bins = tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, kParallelBinMin / 4), bins,
+        [&](const auto& r, Bins acc) {
+          body(r.begin(), r.end(), acc);
+          return acc;
+        },
+        [](Bins a, const Bins& b) {
+          a.add(b);
           return a;
         });
   }
@@ -189,23 +220,25 @@ class Builder {
 
   Split best_sah_split(const Binning& g, const Bins& bins, float parent_area) const {
     Split best;
-    std::array<float, 64> right_area{};
-    std::array<uint32_t, 64> right_count{};
+    std::array<float, kMaxBins> right_area;
+    std::array<uint32_t, kMaxBins> right_count;
     for (int k = 0; k < 3; ++k) {
       if (!(g.scale[k] > 0)) continue;
       Aabb acc;
       uint32_t cnt = 0;
       for (int i = g.bins - 1; i > 0; --i) {
-        acc = merged(acc, bins[k][i].box);
-        cnt += bins[k][i].count;
+        acc.lo = acc.lo.cwiseMin(bins.bin[k][i].lo);
+        acc.hi = acc.hi.cwiseMax(bins.bin[k][i].hi);
+        cnt += bins.bin[k][i].count;
         right_area[i] = half_area(acc);
         right_count[i] = cnt;
       }
       acc = Aabb{};
       cnt = 0;
       for (int i = 1; i < g.bins; ++i) {
-        acc = merged(acc, bins[k][i - 1].box);
-        cnt += bins[k][i - 1].count;
+        acc.lo = acc.lo.cwiseMin(bins.bin[k][i - 1].lo);
+        acc.hi = acc.hi.cwiseMax(bins.bin[k][i - 1].hi);
+        cnt += bins.bin[k][i - 1].count;
         if (cnt == 0 || right_count[i] == 0) continue;
         const float cost =
             kTraversalCost + kTriangleCost * (half_area(acc) * float(cnt) +
@@ -222,17 +255,17 @@ class Builder {
     nodes_[node].count = end - begin;
   }
 
-  // Orders ids[begin, end) so the lower half (by centroid along the longest centroid
+  // Orders refs[begin, end) so the lower half (by centroid along the longest centroid
   // axis) comes first; returns the middle.
   uint32_t median_split(uint32_t begin, uint32_t end, const Aabb& centroids) {
     int axis;
     centroids.extent().maxCoeff(&axis);
     const uint32_t mid = begin + (end - begin) / 2;
     // Ties broken by id so the order, and so the tree, is deterministic.
-    std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
-                     [&](uint32_t a, uint32_t b) {
-                       const float ca = centroid_[a][axis], cb = centroid_[b][axis];
-                       return ca < cb || (ca == cb && a < b);
+    std::nth_element(refs_.begin() + begin, refs_.begin() + mid, refs_.begin() + end,
+                     [&](const PrimRef& a, const PrimRef& b) {
+                       const float ca = a.lo[axis] + a.hi[axis], cb = b.lo[axis] + b.hi[axis];
+                       return ca < cb || (ca == cb && a.id < b.id);
                      });
     return mid;
   }
@@ -254,17 +287,19 @@ class Builder {
       for (int k = 0; k < 3; ++k)
         // The factor below 1 keeps the largest centroid inside the last bin.
         g.scale[k] = ext[k] > 0 ? float(g.bins) * (1.0f - 1e-6f) / ext[k] : 0.0f;
-      const Split s = best_sah_split(g, bin_all(g, begin, end), half_area(nb.box));
+      Bins bins(g.bins);
+      bin_all(g, begin, end, bins);
+      const Split s = best_sah_split(g, bins, half_area(nb.box));
       const float leaf_cost = kTriangleCost * float(n);
       if (n <= max_leaf && !(s.cost < leaf_cost)) return make_leaf(node, begin, end);
       if (s.axis < 0) {
         // All centroids coincide: no plane separates them, split by count.
         mid = median_split(begin, end, nb.centroids);
       } else {
-        auto it = std::partition(ids_.begin() + begin, ids_.begin() + end, [&](uint32_t t) {
-          return g.bin(centroid_[t], s.axis) < s.bin;
+        auto it = std::partition(refs_.begin() + begin, refs_.begin() + end, [&](const PrimRef& r) {
+          return g.bin(r.centroid(), s.axis) < s.bin;
         });
-        mid = static_cast<uint32_t>(it - ids_.begin());
+        mid = static_cast<uint32_t>(it - refs_.begin());
       }
     }
 
@@ -281,9 +316,7 @@ class Builder {
   }
 
   const BvhOptions& options_;
-  std::vector<uint32_t> ids_;
-  std::vector<Aabb> prim_box_;
-  std::vector<Vec3> centroid_;
+  std::vector<PrimRef> refs_;
   tbb::concurrent_vector<BuildNode> nodes_;
 };
 
@@ -329,22 +362,23 @@ struct RayBox {
       flat[k] = !std::isfinite(inv[k]);
     }
   }
-  // Entry t of the box within [t_min, t_max], or +inf when it is missed. Both ends
-  // are widened by a few ulps (PBRT's robust slab test).
-  float enter(const TriangleBvh::Node& n, float t_min, float t_max) const {
+  // Entry t of the box within [t_min, t_max], or +inf when it is missed. The slab
+  // interval is widened by a few ulps (as PBRT's robust slab test) so round-off never
+  // rejects a box the ray grazes.
+  [[gnu::always_inline]] float enter(const TriangleBvh::Node& n, float t_min, float t_max) const {
+    float t_near = -kInf, t_far = kInf;
     for (int k = 0; k < 3; ++k) {
       if (flat[k]) {
         if (origin[k] < n.lo[k] || origin[k] > n.hi[k]) return kInf;
         continue;
       }
-      float t0 = (n.lo[k] - origin[k]) * inv[k], t1 = (n.hi[k] - origin[k]) * inv[k];
-      if (t0 > t1) std::swap(t0, t1);
-      t0 -= 4e-7f * std::abs(t0);
-      t1 += 4e-7f * std::abs(t1);
-      t_min = std::max(t_min, t0);
-      t_max = std::min(t_max, t1);
+      const float t0 = (n.lo[k] - origin[k]) * inv[k], t1 = (n.hi[k] - origin[k]) * inv[k];
+      t_near = std::max(t_near, std::min(t0, t1));
+      t_far = std::min(t_far, std::max(t0, t1));
     }
-    return t_min <= t_max ? t_min : kInf;
+    t_near = std::max(t_min, t_near - 4e-7f * std::abs(t_near));
+    t_far = std::min(t_max, t_far + 4e-7f * std::abs(t_far));
+    return t_near <= t_far ? t_near : kInf;
   }
 };
 
@@ -387,7 +421,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, const BvhOptions& options) : mesh_(me
   Builder builder(mesh, options, box_padding(mesh));
   builder.build();
   nodes_ = builder.flatten();
-  ids_ = std::move(builder.ids());
+  ids_ = builder.leaf_ids();
 }
 
 // Visits the leaves whose boxes the ray enters within [t_min, t_max], nearer child

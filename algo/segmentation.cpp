@@ -116,10 +116,15 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   return r;
 }
 
+struct LateralBoundary {
+  float x = 0;               // canonical x of the shoulder boundary plane
+  float z_lo = 0, z_hi = 0;  // height range of the arm's cross-section just outside it
+};
+
 // Lateral sweep from one side's extreme inward: the plane where the hand's component is
 // joined by a part of the body born well after it (not a finger) is the shoulder
-// boundary. Returns the canonical x of that plane, or nullopt.
-std::optional<float> lateral_boundary(const Mesh& mesh, const LevelSetEngine& engine, int side, float stature,
+// boundary.
+std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSetEngine& engine, int side, float stature,
                                       const SegmentationOptions& opt) {
   const Vec3 dir = side == kRight ? Vec3(-Vec3::UnitX()) : Vec3(Vec3::UnitX());
   const SweepRun run = sweep_along(mesh, engine, dir, opt.lateral_planes, stature, opt.sections);
@@ -129,14 +134,29 @@ std::optional<float> lateral_boundary(const Mesh& mesh, const LevelSetEngine& en
   for (uint32_t c = 1; c < comps.size(); ++c)
     if (comps[c].birth_plane < comps[hand].birth_plane) hand = c;
   const float arm_span = opt.min_arm_length * stature / run.spacing.step;
+  const float e2z = PlaneBasis::for_direction(dir).e2.z();
   for (uint32_t k = comps[hand].birth_plane + 1; k < run.spacing.count; ++k) {
     const uint32_t family = run.sweep.owner(hand, k), before = run.sweep.owner(hand, k - 1);
     for (uint32_t c = 0; c < comps.size(); ++c) {
       if (comps[c].birth_plane >= k || run.sweep.owner(c, k) != family || run.sweep.owner(c, k - 1) == before)
         continue;
       if (static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span) {
+        LateralBoundary b;
         const float value = run.spacing.value(k);
-        return side == kRight ? -value : value;
+        b.x = side == kRight ? -value : value;
+        // The arm's regions on the plane before (in-plane axes (y, z) for x slices).
+        b.z_lo = std::numeric_limits<float>::infinity();
+        b.z_hi = -b.z_lo;
+        const PlaneSection& prev = run.planes[k - 1];
+        for (size_t j = 0; j < prev.regions.size(); ++j) {
+          const uint32_t rc = run.sweep.region_component[k - 1][j];
+          if (rc == kNone || run.sweep.owner(rc, k - 1) != before) continue;
+          // e2 is +z or -z depending on the sweep's direction.
+          const float a = prev.regions[j].lo.y() * e2z, c = prev.regions[j].hi.y() * e2z;
+          b.z_lo = std::min({b.z_lo, a, c}), b.z_hi = std::max({b.z_hi, a, c});
+        }
+        if (b.z_lo > b.z_hi) return std::nullopt;
+        return b;
       }
     }
   }
@@ -257,12 +277,13 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
       seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
       continue;
     }
-    std::optional<float> boundary = lateral_boundary(mesh, engine, side, stature, opt);
+    std::optional<LateralBoundary> boundary = lateral_boundary(mesh, engine, side, stature, opt);
     if (!boundary)
       throw NotHumanoidError("segmentation", std::string("no ") + (side == kLeft ? "left" : "right") +
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
     seg.arm_method[side] = ArmMethod::Lateral;
-    seg.shoulder_boundary_x[side] = *boundary;
+    seg.shoulder_boundary_x[side] = boundary->x;
+    seg.armpit_z[side] = boundary->z_lo;
   }
 
   // Part of every kept region.
@@ -292,14 +313,15 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
   }
   label_from_regions(mesh, run, region_part, seg.vertex_part);
   // Legs hidden in one region (proportions or hip height): split at the mirror plane.
-  // Lateral arms: everything of the trunk beyond the shoulder boundary, above the crotch.
+  // Lateral arms: the trunk beyond the shoulder boundary, down to just below the arm's
+  // underside there (not the hips, which can reach as far out as the armpit).
   tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
     const Vec3& p = mesh.positions[v];
     uint8_t& label = seg.vertex_part[v];
     if (label == kNoPart) return;
     if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     for (int side : {kLeft, kRight})
-      if (seg.arm_method[side] == ArmMethod::Lateral && p.z() > seg.crotch_z &&
+      if (seg.arm_method[side] == ArmMethod::Lateral && p.z() > seg.armpit_z[side] - opt.armpit_margin * stature &&
           (side == kRight ? p.x() > seg.shoulder_boundary_x[side] : p.x() < seg.shoulder_boundary_x[side]) &&
           (label == static_cast<uint8_t>(Part::Torso)))
         label = static_cast<uint8_t>(arm_part(side));
@@ -324,8 +346,11 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
     SlicePlaneStats& s = seg.profile[k];
     s.height = run.planes[k].value;
     s.loops = static_cast<int>(run.planes[k].loops.size());
+    std::vector<const Region*> kept;
     for (const Region& r : run.planes[k].regions)
-      if (r.kept) s.region_areas.push_back(r.area);
+      if (r.kept) kept.push_back(&r);
+    std::sort(kept.begin(), kept.end(), [](const Region* a, const Region* b) { return a->area > b->area; });
+    for (const Region* r : kept) s.region_areas.push_back(r->area), s.region_centroids.push_back(r->centroid);
     s.regions = static_cast<int>(s.region_areas.size());
   }
   return seg;

@@ -42,6 +42,9 @@ struct SegmentationOptions {
   float min_persistence = 0.03f;
   // An arm reaches at least this far (fraction of stature) from its tip to the armpit.
   float min_arm_length = 0.08f;
+  // Lateral (T-pose) arms take the trunk beyond the shoulder boundary down to this
+  // fraction of stature below the arm's underside at the boundary.
+  float armpit_margin = 0.02f;
   // Crotch heights outside this range (fractions of stature above the floor) mean the
   // legs were not seen separating (skirt, coat) or the shape is no standing body.
   float min_crotch = 0.25f, max_crotch = 0.7f;
@@ -58,7 +61,8 @@ struct SlicePlaneStats {
   float height = 0;  // canonical z
   int loops = 0;     // loops of the plane
   int regions = 0;   // kept regions (the count of paper 3.1.3)
-  std::vector<float> region_areas;
+  std::vector<float> region_areas;   // kept regions, largest first
+  std::vector<Vec2> region_centroids;  // (x, y) of each kept region's largest loop
 };
 
 struct Segmentation {
@@ -69,7 +73,8 @@ struct Segmentation {
   uint32_t head_top = 0;
   // Critical heights (canonical z).
   float crotch_z = 0;
-  float armpit_z[2] = {0, 0};          // left, right (vertical arms)
+  float armpit_z[2] = {0, 0};          // left, right: armpit cut, or the arm's underside at
+                                       // the shoulder boundary (lateral arms)
   float shoulder_boundary_x[2] = {0, 0};  // left, right (lateral arms), canonical x
   ArmMethod arm_method[2] = {ArmMethod::Vertical, ArmMethod::Vertical};
   std::string crotch_source;  // "slices", "inner shell", "hip height", "proportions"
