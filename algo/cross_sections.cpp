@@ -118,10 +118,9 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
 void build_regions(PlaneSection& plane, float scale, const CrossSectionOptions& opt) {
   const size_t n = plane.loops.size();
   std::vector<uint8_t> dropped(n, 0);
-  if (opt.inner)
+  if (opt.inner && plane.value < opt.inner_below)
     for (size_t a = 0; a < n; ++a) {
-      // An outer shell is dropped only when what it holds fills a good part of it (legs in
-      // a skirt); a small cavity inside a body loop (the mouth) is no reason.
+      // An outer shell is dropped only when what it holds is more than a crumb.
       float held = 0;
       for (size_t b = 0; b < n; ++b)
         if (a != b && contains(plane.loops[a], plane.loops[b])) held += plane.loops[b].area;

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace bodyskel {
@@ -42,9 +43,12 @@ struct CrossSectionOptions {
   // Drop loops that contain other loops instead of merging them (see above).
   bool inner = false;
   // In inner mode, a loop is an outer shell when the loops inside it cover at least this
-  // fraction of its area (legs fill a good part of a skirt's loop; a mouth cavity does not
-  // fill a head's).
-  float inner_fill = 0.2f;
+  // fraction of its area (a speck inside is no reason).
+  float inner_fill = 0.02f;
+  // Inner mode applies only to planes below this value (slicing scalar): garments that
+  // hide the legs hang below the waist, while higher up a loop inside a loop is anatomy
+  // (the mouth cavity, eyes), not clothing. Default: every plane.
+  float inner_below = std::numeric_limits<float>::infinity();
 };
 
 struct Loop {

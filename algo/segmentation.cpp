@@ -239,6 +239,7 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
     // Maybe a skirt or coat: look for the legs inside it.
     CrossSectionOptions inner = opt.sections;
     inner.inner = true;
+    inner.inner_below = floor + opt.max_crotch * stature;
     SweepRun inner_run = sweep_along(mesh, engine, Vec3::UnitZ(), opt.planes, stature, inner);
     VerticalReading inner_reading = read_vertical(inner_run, opt);
     if (inner_reading.crotch_ok()) {
