@@ -9,6 +9,12 @@
 #include <numeric>
 #include <random>
 
+#if __has_include("io/mesh_io.h")
+#include "io/mesh_io.h"
+#define BODYSKEL_HAVE_MESH_IO 1
+#endif
+#include <filesystem>
+
 #if __has_include("algo/level_sets.h")
 #include "algo/level_sets.h"
 #define BODYSKEL_HAVE_LEVEL_SETS 1
@@ -309,6 +315,26 @@ TEST(ChainPolylines, SlicedMoebiusStripFlipsAcrossTheSeam) {
   EXPECT_GT(c.flipped, 0u);  // the seam (u = 0, x ~ 2) is crossed by some levels
   EXPECT_GT(c.open, 0u);     // the strip has a boundary
 }
+
+#ifdef BODYSKEL_HAVE_MESH_IO
+TEST(ChainPolylines, SlicedRealModelUsesEverySegmentOnce) {
+  const std::filesystem::path path = std::filesystem::path(BODYSKEL_SHARED_DIR) / "datasets/real/mh_male/mesh.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+  const Mesh m = load_mesh(path.string());
+  const Aabb box = bounds(m);
+  const uint32_t count = 100;
+  const float step = box.extent().y() / (count + 1);
+  const LevelSpacing spacing{box.lo.y() + step, step, count};  // y is up in this model
+  const LevelSets sets = make_tbb_level_sets()->compute(LevelSetQuery::slices(m, Vec3::UnitY(), spacing));
+  const auto out = chain_polylines(sets);
+  const Check c = verify(sets, out);
+  // The welded MakeHuman body is closed and consistently oriented: one loop (head) to
+  // several (legs, arms, fingers) a level, all closed, none flipped.
+  EXPECT_GE(c.closed, count);
+  EXPECT_EQ(c.open, 0u);
+  EXPECT_EQ(c.flipped, 0u);
+}
+#endif
 #endif
 
 }  // namespace
