@@ -118,11 +118,11 @@ class DeltaStepper {
       }
     uint32_t slot = 0;  // current bucket = base_ + slot
     for (;;) {
-      while (gather(slot)) relax_frontier(/*heavy=*/false);
+      while (gather(slot)) relax_frontier(slot, /*heavy=*/false);
       // Heavy edges once per bucket, from the final distances (Meyer & Sanders). Float
       // rounding may drop such a relaxation into this same bucket: then loop again.
       if (gather_settled()) {
-        relax_frontier(/*heavy=*/true);
+        relax_frontier(slot, /*heavy=*/true);
         continue;
       }
       slot = next_nonempty(slot + 1);
@@ -137,6 +137,7 @@ class DeltaStepper {
  private:
   static constexpr uint32_t kWindow = 128;   // dense buckets per window
   static constexpr size_t kSerialBelow = 512;  // frontier size under which one thread relaxes
+  static constexpr size_t kFuseBelow = 1024;   // see relax_frontier()
   static constexpr uint64_t kMaxBucket = uint64_t(1) << 62;
 
   struct Entry {
@@ -147,6 +148,7 @@ class DeltaStepper {
     std::array<std::vector<Entry>, kWindow> bins;  // bins[b - base_]
     std::vector<Entry> overflow;                   // buckets >= base_ + kWindow
     std::vector<uint32_t> settled;                 // vertices with heavy edges seen in this bucket
+    std::vector<Entry> fused;                      // scratch of relax_frontier()
   };
 
   // Monotone in d (so relaxations never move a vertex to an earlier bucket); in double
@@ -210,24 +212,35 @@ class DeltaStepper {
     return true;
   }
 
-  // Light phase: relax the light edges of the live frontier entries, remembering the
-  // vertices that also have heavy edges. Heavy phase: relax the heavy edges of the
-  // remembered vertices from their current (final) distance.
-  void relax_frontier(bool heavy) {
+  // Light (heavy == false): relaxes the light edges of a live entry and remembers the
+  // vertex if it also has heavy edges. Heavy: relaxes the heavy edges of a remembered
+  // vertex from its current, final distance.
+  void relax(Bins& bins, const Entry& entry, bool heavy) {
+    const uint32_t u = entry.vertex;
+    const float du = load(u);
+    if (!heavy && du != entry.dist) return;  // superseded by a later push
+    for (uint32_t e = g_.offsets[u]; e < g_.offsets[u + 1]; ++e) {
+      const float w = g_.weights[e];
+      if ((w > delta_) != heavy) continue;
+      const uint32_t v = g_.targets[e];
+      const float nd = du + w;
+      if (atomic_lower(dist_[v], nd)) push(bins, v, nd);
+    }
+    if (!heavy && has_heavy_[u]) bins.settled.push_back(u);
+  }
+
+  void relax_frontier(uint32_t slot, bool heavy) {
     auto body = [&](size_t lo, size_t hi) {
       Bins& bins = locals_.local();
-      for (size_t i = lo; i < hi; ++i) {
-        const uint32_t u = frontier_[i].vertex;
-        const float du = load(u);
-        if (!heavy && du != frontier_[i].dist) continue;  // superseded by a later push
-        for (uint32_t e = g_.offsets[u]; e < g_.offsets[u + 1]; ++e) {
-          const float w = g_.weights[e];
-          if ((w > delta_) != heavy) continue;
-          const uint32_t v = g_.targets[e];
-          const float nd = du + w;
-          if (atomic_lower(dist_[v], nd)) push(bins, v, nd);
-        }
-        if (!heavy && has_heavy_[u]) bins.settled.push_back(u);
+      for (size_t i = lo; i < hi; ++i) relax(bins, frontier_[i], heavy);
+      if (heavy) return;
+      // Bucket fusion: while this thread's own share of the current bucket stays small,
+      // relax it right here rather than in another round over all threads.
+      std::vector<Entry>& mine = bins.bins[slot];
+      while (!mine.empty() && mine.size() < kFuseBelow) {
+        bins.fused.swap(mine);
+        for (const Entry& e : bins.fused) relax(bins, e, false);
+        bins.fused.clear();
       }
     };
     if (frontier_.size() < kSerialBelow) {
