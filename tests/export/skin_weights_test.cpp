@@ -174,6 +174,24 @@ TEST(SkinWeights, UnreferencedVertexFollowsItsNearestBone) {
   EXPECT_FLOAT_EQ(w.weight[v][0], 1.0f);
 }
 
+TEST(SkinWeights, WithoutPartsEveryBoneCompetes) {
+  const CapsuleBody& body = small_body();
+  RigInput rig = rig_input(body);
+  rig.vertex_part = {};
+  const SkinWeights w = compute_skin_weights(rig);
+  // Same normalisation; the dominant joint changes only near the part boundaries, where
+  // torso vertices may now take a limb bone as their nearest.
+  const SkinWeights with_parts = compute_skin_weights(rig_input(body));
+  int same = 0;
+  for (uint32_t v = 0; v < body.mesh.vertex_count(); ++v) {
+    float sum = 0;
+    for (float x : w.weight[v]) sum += x;
+    EXPECT_NEAR(sum, 1.0f, 1e-6f);
+    same += w.joint[v][0] == with_parts.joint[v][0];
+  }
+  EXPECT_GT(same, 0.85 * body.mesh.vertex_count());
+}
+
 TEST(SkinWeights, RejectsMismatchedParts) {
   const CapsuleBody& body = small_body();
   RigInput rig = rig_input(body);
