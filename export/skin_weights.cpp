@@ -37,8 +37,8 @@ bool in_chain(Part p, Joint j) {
   return std::find(chain.begin(), chain.end(), j) != chain.end();
 }
 
-// Bone tail -> the part it belongs to (the torso also gets the bones chest -> shoulder and
-// pelvis -> hip, which the limbs share).
+// Whether bone b belongs to part p: a limb owns the bones ending in its chain, the torso
+// all others (and so also chest -> shoulder and pelvis -> hip, which the limbs share).
 bool bone_in_part(const Bone& b, Part p) {
   if (p != Part::Torso) return in_chain(p, b.tail);
   for (int q = 1; q < kPartCount; ++q) {
