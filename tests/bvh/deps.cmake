@@ -1,1 +1,1 @@
-set(TEST_DEPS bodyskel_algo)
+set(TEST_DEPS bodyskel_algo bodyskel_io)

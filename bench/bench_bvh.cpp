@@ -1,0 +1,132 @@
+// Triangle BVH and inside test at dense-scan size: a 1M-triangle tessellated sphere.
+// Build time on one thread and on all (TBB), SAH and median; queries a second.
+#include "../tests/bvh/shapes.h"
+#include "algo/inside_test.h"
+#include "algo/mesh_bvh.h"
+
+#include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
+
+#include <memory>
+#include <random>
+
+namespace bodyskel {
+namespace {
+
+const Mesh& sphere_1m() {
+  // 2 * 1000 * 499 = 998,000 triangles, radius 1.
+  static const Mesh mesh = shapes::uv_sphere(Vec3::Zero(), 1.0f, 500, 1000);
+  return mesh;
+}
+
+const TriangleBvh& bvh_1m() {
+  static const TriangleBvh bvh(sphere_1m());
+  return bvh;
+}
+
+std::vector<Vec3> random_points(int n, float radius, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-radius, radius);
+  std::vector<Vec3> out(n);
+  for (Vec3& p : out) p = Vec3(u(rng), u(rng), u(rng));
+  return out;
+}
+
+// Points at radius 0.8 .. 1.2: near the surface, as the joint stage's queries are (at
+// the sphere's centre every triangle is equally near and nothing can be pruned).
+std::vector<Vec3> near_surface_points(int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> r(0.8f, 1.2f);
+  std::vector<Vec3> out = random_points(n, 1.0f, seed + 1);
+  for (Vec3& p : out) p = p.normalized() * r(rng);
+  return out;
+}
+
+// Arg 0: threads (0 = all); arg 1: 0 = SAH, 1 = median.
+void BM_BvhBuild(benchmark::State& state) {
+  const Mesh& mesh = sphere_1m();
+  BvhOptions options;
+  options.split = state.range(1) ? BvhSplit::Median : BvhSplit::Sah;
+  tbb::task_arena arena(state.range(0) ? int(state.range(0)) : tbb::task_arena::automatic);
+  TriangleBvh::Stats stats;
+  for (auto _ : state) {
+    arena.execute([&] {
+      TriangleBvh bvh(mesh, options);
+      stats = bvh.stats();
+      benchmark::DoNotOptimize(stats);
+    });
+  }
+  state.counters["triangles"] = mesh.triangle_count();
+  state.counters["nodes"] = stats.nodes;
+  state.counters["depth"] = stats.max_depth;
+  state.counters["sah_cost"] = stats.sah_cost;
+  state.SetItemsProcessed(state.iterations() * mesh.triangle_count());
+}
+BENCHMARK(BM_BvhBuild)
+    ->ArgsProduct({{1, 0}, {0, 1}})
+    ->ArgNames({"threads", "median"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Rays from inside the sphere in random directions, closest hit (one thread).
+void BM_FirstHit(benchmark::State& state) {
+  const TriangleBvh& bvh = bvh_1m();
+  const std::vector<Vec3> origins = random_points(4096, 0.5f, 1), dirs = random_points(4096, 1.0f, 2);
+  size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const size_t k = i++ & 4095;
+    hits += bvh.first_hit(origins[k], dirs[k], std::numeric_limits<float>::infinity()).has_value();
+  }
+  benchmark::DoNotOptimize(hits);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FirstHit);
+
+// Bone-like segments (length ~0.6 of the radius), about half crossing the surface.
+void BM_SegmentCrosses(benchmark::State& state) {
+  const TriangleBvh& bvh = bvh_1m();
+  const std::vector<Vec3> a = random_points(4096, 0.8f, 3), d = random_points(4096, 0.35f, 4);
+  size_t i = 0, crossed = 0;
+  for (auto _ : state) {
+    const size_t k = i++ & 4095;
+    crossed += bvh.segment_crosses_surface(a[k], a[k] + d[k]);
+  }
+  benchmark::DoNotOptimize(crossed);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SegmentCrosses);
+
+void BM_Nearest(benchmark::State& state) {
+  const TriangleBvh& bvh = bvh_1m();
+  const std::vector<Vec3> p = near_surface_points(4096, 5);
+  size_t i = 0;
+  float sum = 0;
+  for (auto _ : state) sum += bvh.nearest(p[i++ & 4095]).distance;
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Nearest);
+
+void BM_Inside(benchmark::State& state) {
+  const TriangleBvh& bvh = bvh_1m();
+  const InsideTest test(sphere_1m(), bvh);
+  const std::vector<Vec3> p = random_points(4096, 1.0f, 6);
+  size_t i = 0, inside = 0;
+  for (auto _ : state) inside += test.inside(p[i++ & 4095]);
+  benchmark::DoNotOptimize(inside);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Inside);
+
+// inside_many over 64K points, all threads.
+void BM_InsideMany(benchmark::State& state) {
+  const TriangleBvh& bvh = bvh_1m();
+  const InsideTest test(sphere_1m(), bvh);
+  const std::vector<Vec3> p = random_points(1 << 16, 1.0f, 7);
+  for (auto _ : state) benchmark::DoNotOptimize(test.inside_many(p));
+  state.SetItemsProcessed(state.iterations() * p.size());
+}
+BENCHMARK(BM_InsideMany)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace bodyskel
