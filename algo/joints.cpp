@@ -119,13 +119,6 @@ struct LimbJoints {
   Vec3 root, middle, narrow, end;  // shoulder/hip, elbow/knee, wrist/ankle, hand/foot
 };
 
-// Point of the chain at `fraction` of the way from `from` to `to`, measured along the
-// chain between them.
-Vec3 along(const Chain& chain, const Vec3& from, const Vec3& to, float fraction) {
-  const float a = chain.arc_of(from), b = chain.arc_of(to);
-  return chain.at(a + fraction * (b - a));
-}
-
 LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float stature, const JointOptions& opt) {
   LimbJoints j;
   // Hand ~0.108 H long: the wrist lies 0.04-0.18 H from the finger tips.
@@ -149,10 +142,11 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
 LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, float stature, const JointOptions& opt) {
   LimbJoints j;
   const float crotch = seg.crotch_z;
-  // Hip joint: on the thigh's axis, hip_above_crotch above the crotch (the femoral head
-  // sits at about 0.53 H, the crotch at about 0.48 H).
+  // Hip joint: hip_above_crotch straight above the thigh's axis at the crotch (the femoral
+  // head sits at about 0.53 H, the crotch at about 0.48 H); straight up, since following a
+  // thigh tilted by bent knees would leave the body.
   const Line thigh = fit_line(leg, crotch - 0.18f * stature, crotch - 0.01f * stature);
-  j.root = thigh.at_height(crotch + opt.hip_above_crotch * stature);
+  j.root = thigh.at_height(crotch) + Vec3(0, 0, opt.hip_above_crotch * stature);
   // Ankle: on the shank's axis at ankle height (malleoli at about 0.04-0.05 H).
   const Line shank = fit_line(leg, floor + 0.08f * stature, floor + 0.22f * stature);
   j.narrow = shank.at_height(floor + opt.ankle_height * stature);
@@ -183,6 +177,75 @@ Vec3 neck_from_slices(const Segmentation& seg, float head_top_z, float stature) 
   if (best == SIZE_MAX) throw NotHumanoidError("joints", "no cross-section between the armpits and the head top");
   const SlicePlaneStats& p = seg.profile[best];
   return Vec3(p.region_centroids[0].x(), p.region_centroids[0].y(), p.height);
+}
+
+// The chain a joint may slide along in the refinement.
+Part home_part(Joint j) {
+  switch (j) {
+    case Joint::LeftShoulder: case Joint::LeftElbow: case Joint::LeftWrist: case Joint::LeftHand: return Part::LeftArm;
+    case Joint::RightShoulder: case Joint::RightElbow: case Joint::RightWrist: case Joint::RightHand: return Part::RightArm;
+    case Joint::LeftHip: case Joint::LeftKnee: case Joint::LeftAnkle: case Joint::LeftFoot: return Part::LeftLeg;
+    case Joint::RightHip: case Joint::RightKnee: case Joint::RightAnkle: case Joint::RightFoot: return Part::RightLeg;
+    default: return Part::Torso;
+  }
+}
+
+// A bone is inside when its samples are; its ends are pulled in by 3 % of its length,
+// since some joints (head top) sit on the surface by definition.
+bool bone_inside(const InsideTest& inside, const Vec3& a, const Vec3& b, int samples) {
+  const Vec3 d = b - a;
+  return inside.outside_fraction(a + 0.03f * d, b - 0.03f * d, samples) == 0.0f;
+}
+
+std::vector<Joint> children(Joint j) {
+  std::vector<Joint> out;
+  for (int c = 0; c < kJointCount; ++c)
+    if (joint_parent(static_cast<Joint>(c)) == j) out.push_back(static_cast<Joint>(c));
+  return out;
+}
+
+// Paper 3.3.2: while a bone leaves the body, move one of its joints to nearby nodes of
+// its own chain (nearest first) until this bone and the moved joint's other bones are
+// inside. Returns how many joints moved; bones still outside are counted in `left`.
+int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTest& inside, const JointOptions& opt,
+                     float stature, int& left) {
+  const float max_move = opt.max_refine_move * stature;
+  int moved = 0;
+  left = 0;
+  auto bones_ok = [&](Joint j, const Vec3& p) {
+    if (auto parent = joint_parent(j); parent && !bone_inside(inside, J[*parent], p, opt.bone_samples)) return false;
+    for (Joint c : children(j))
+      if (!bone_inside(inside, p, J[c], opt.bone_samples)) return false;
+    return true;
+  };
+  auto try_move = [&](Joint j) {
+    const PartSkeleton& chain = sk[home_part(j)];
+    std::vector<const SkeletonNode*> candidates;
+    for (const SkeletonNode& n : chain.nodes) candidates.push_back(&n);
+    std::sort(candidates.begin(), candidates.end(), [&](const SkeletonNode* a, const SkeletonNode* b) {
+      return (a->position - J[j]).squaredNorm() < (b->position - J[j]).squaredNorm();
+    });
+    const size_t limit = std::min<size_t>(candidates.size(), static_cast<size_t>(opt.max_refine_steps));
+    for (size_t i = 0; i < limit; ++i)
+      if ((candidates[i]->position - J[j]).norm() <= max_move && bones_ok(j, candidates[i]->position)) {
+        J[j] = candidates[i]->position;
+        return true;
+      }
+    return false;
+  };
+  for (int c = 0; c < kJointCount; ++c) {
+    const Joint child = static_cast<Joint>(c);
+    const auto parent = joint_parent(child);
+    if (!parent || bone_inside(inside, J[*parent], J[child], opt.bone_samples)) continue;
+    if (child != Joint::HeadTop && try_move(child)) {
+      ++moved;
+    } else if (try_move(*parent)) {
+      ++moved;
+    } else {
+      ++left;
+    }
+  }
+  return moved;
 }
 
 }  // namespace
@@ -222,7 +285,13 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
   for (size_t i = 1; i < torso.size(); ++i)
     if (std::abs(torso.node(i).z() - armpit_z) < std::abs(torso.node(chest).z() - armpit_z)) chest = i;
   J[Joint::Chest] = torso.node(chest);
-  (void)inside;
+  if (inside) {
+    out.refined_joints = refine_embedding(J, sk, *inside, opt, stature, out.bones_outside);
+    if (out.bones_outside > 0)
+      out.warnings.push_back(std::to_string(out.bones_outside) +
+                             " bone(s) still leave the body after the embedding refinement: the mesh may be very "
+                             "thin there or not closed; check preview.svg");
+  }
   return out;
 }
 

@@ -48,8 +48,11 @@ struct JointOptions {
   std::optional<float> hip_height;
   // Bone samples tested against the surface in the refinement.
   int bone_samples = 12;
-  // Refinement moves a joint at most this many nodes along its chain.
+  // Refinement tries at most this many nodes of a joint's chain, nearest first.
   int max_refine_steps = 12;
+  // ... and moves it at most this fraction of stature: a bone that needs more is left
+  // where the method put it, with a warning (the surface there is likely open).
+  float max_refine_move = 0.03f;
 };
 
 struct JointResult {

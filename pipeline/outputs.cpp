@@ -1,6 +1,12 @@
 #include "pipeline/outputs.h"
 
 #include "core/error.h"
+#include "export/bvh_writer.h"
+#include "export/collada_rig_writer.h"
+#include "export/gltf_writer.h"
+#include "export/preview_svg.h"
+#include "export/rig.h"
+#include "export/skin_weights.h"
 #include "io/file_util.h"
 
 #include <filesystem>
@@ -122,6 +128,28 @@ void write_outputs(const std::string& out_dir, const Mesh& mesh, const ExtractRe
   if (ec) throw OutputError(out_dir, "cannot create the output folder: " + ec.message());
   write_curve_skeleton(out_dir, r);
   if (opt.debug) write_debug(out_dir, mesh, r);
+  if (opt.glb || opt.dae || opt.bvh || opt.svg) {
+    const std::optional<JointNaming> naming = parse_joint_naming(opt.naming);
+    if (!naming) throw OutputError(out_dir, "unknown joint naming '" + opt.naming + "' (bodyskel, mixamo, smpl)");
+    RigInput rig;
+    rig.mesh = &mesh;
+    rig.joints = r.joints;
+    rig.vertex_part = r.segmentation.vertex_part;
+    rig.curve_skeleton = r.skeleton_polylines();
+    rig.up = r.frame.up;
+    rig.forward = r.frame.forward;
+    rig.declared_up = mesh.meta.declared_up;
+    rig.unit_meters = mesh.meta.unit_meters;
+    rig.unit_name = mesh.meta.unit_name;
+    const std::string base = out_dir + "/" + opt.stem;
+    if (opt.glb || opt.dae) {
+      const SkinWeights skin = compute_skin_weights(rig);
+      if (opt.glb) write_glb(base + ".glb", rig, skin, *naming);
+      if (opt.dae) write_collada_rig(base + ".dae", rig, skin, *naming);
+    }
+    if (opt.bvh) write_bvh(base + ".bvh", rig, *naming);
+    if (opt.svg) write_preview_svg(out_dir + "/preview.svg", rig);
+  }
   write_json(out_dir + "/joints.json", joints_json(mesh, r));
 }
 
