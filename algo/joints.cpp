@@ -50,25 +50,28 @@ struct Chain {
 // A straight line fitted to points (principal axis through their mean).
 struct Line {
   Vec3 point = Vec3::Zero(), dir = Vec3::UnitZ();
-  // The point of the line at canonical height z (the line must not be horizontal).
-  Vec3 at_height(float z) const {
-    if (std::abs(dir.z()) < 1e-3f) return point;
-    return point + (z - point.z()) / dir.z() * dir;
+  // The point of the line where coordinate `axis` equals `value` (the line's own point
+  // when it runs across that axis).
+  Vec3 at(int axis, float value) const {
+    if (std::abs(dir[axis]) < 1e-3f) return point;
+    return point + (value - point[axis]) / dir[axis] * dir;
   }
+  Vec3 at_height(float z) const { return at(2, z); }
 };
 
-// Line through the chain nodes with heights in [z_lo, z_hi]; a vertical line through the
-// nearest node when fewer than two qualify.
-Line fit_line(const Chain& chain, float z_lo, float z_hi) {
+// Line through the chain nodes whose coordinate `axis` lies in [lo, hi]; a line along
+// that axis through the nearest node when fewer than two qualify.
+Line fit_line(const Chain& chain, float lo, float hi, int axis = 2) {
   std::vector<Vec3> pts;
   for (size_t i = 0; i < chain.size(); ++i)
-    if (chain.node(i).z() >= z_lo && chain.node(i).z() <= z_hi) pts.push_back(chain.node(i));
+    if (chain.node(i)[axis] >= lo && chain.node(i)[axis] <= hi) pts.push_back(chain.node(i));
   Line line;
+  line.dir = Vec3::Unit(axis);
   if (pts.size() < 2) {
+    const float mid = 0.5f * (lo + hi);
     size_t best = 0;
     for (size_t i = 1; i < chain.size(); ++i)
-      if (std::abs(chain.node(i).z() - 0.5f * (z_lo + z_hi)) < std::abs(chain.node(best).z() - 0.5f * (z_lo + z_hi)))
-        best = i;
+      if (std::abs(chain.node(i)[axis] - mid) < std::abs(chain.node(best)[axis] - mid)) best = i;
     line.point = chain.node(best);
     return line;
   }
@@ -80,7 +83,6 @@ Line fit_line(const Chain& chain, float z_lo, float z_hi) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
   line.point = mean;
   line.dir = eig.eigenvectors().col(2);
-  if (line.dir.z() < 0) line.dir = -line.dir;
   return line;
 }
 
@@ -124,13 +126,17 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
   // Hand ~0.108 H long: the wrist lies 0.04-0.18 H from the finger tips.
   const size_t w = narrowest(arm, 0.04f * stature, 0.18f * stature);
   j.narrow = arm.node(w);
-  const Vec3 root = arm.node(arm.size() - 1);
   if (seg.arm_method[side] == ArmMethod::Vertical) {
+    const Vec3 root = arm.node(arm.size() - 1);
     // The cut at the armpit leaves the humeral head above it: about 0.04 H higher
     // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H).
     j.root = Vec3(root.x(), root.y(), seg.armpit_z[side] + opt.shoulder_above_armpit * stature);
   } else {
-    j.root = root;
+    // T-pose: on the arm's axis (fitted along its outer part, where the isolines are
+    // whole rings) at the shoulder boundary.
+    const float bx = seg.shoulder_boundary_x[side], out = side == kRight ? 1.0f : -1.0f;
+    const float a = bx + out * 0.04f * stature, b = bx + out * 0.2f * stature;
+    j.root = fit_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx);
   }
   // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.
   const Vec3 straight = j.root + opt.elbow_fraction * (j.narrow - j.root);
@@ -219,18 +225,25 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
     return true;
   };
   auto try_move = [&](Joint j) {
-    const PartSkeleton& chain = sk[home_part(j)];
-    std::vector<const SkeletonNode*> candidates;
-    for (const SkeletonNode& n : chain.nodes) candidates.push_back(&n);
-    std::sort(candidates.begin(), candidates.end(), [&](const SkeletonNode* a, const SkeletonNode* b) {
-      return (a->position - J[j]).squaredNorm() < (b->position - J[j]).squaredNorm();
-    });
-    const size_t limit = std::min<size_t>(candidates.size(), static_cast<size_t>(opt.max_refine_steps));
-    for (size_t i = 0; i < limit; ++i)
-      if ((candidates[i]->position - J[j]).norm() <= max_move && bones_ok(j, candidates[i]->position)) {
-        J[j] = candidates[i]->position;
+    // Candidates: the chain's nodes, and points part of the way to the nearest ones (a
+    // joint placed off the chain, like a hip lifted above the crotch cut, may need only a
+    // short step back toward it).
+    std::vector<Vec3> candidates;
+    for (const SkeletonNode& n : sk[home_part(j)].nodes) candidates.push_back(n.position);
+    auto by_distance = [&](const Vec3& a, const Vec3& b) { return (a - J[j]).squaredNorm() < (b - J[j]).squaredNorm(); };
+    std::sort(candidates.begin(), candidates.end(), by_distance);
+    const size_t nodes = std::min<size_t>(candidates.size(), 4);
+    for (size_t i = 0; i < nodes; ++i)
+      for (float t : {0.25f, 0.5f, 0.75f}) candidates.push_back(J[j] + t * (candidates[i] - J[j]));
+    std::sort(candidates.begin(), candidates.end(), by_distance);
+    int tried = 0;
+    for (const Vec3& c : candidates) {
+      if ((c - J[j]).norm() > max_move || tried++ >= opt.max_refine_steps) break;
+      if (bones_ok(j, c)) {
+        J[j] = c;
         return true;
       }
+    }
     return false;
   };
   for (int c = 0; c < kJointCount; ++c) {
