@@ -59,12 +59,17 @@ struct Line {
   Vec3 at_height(float z) const { return at(2, z); }
 };
 
-// Line through the chain nodes whose coordinate `axis` lies in [lo, hi]; a line along
-// that axis through the nearest node when fewer than two qualify.
+// Line through the first run of consecutive chain nodes (from the end point) whose
+// coordinate `axis` lies in [lo, hi]: a limb's chain can come back into the window past
+// its root (shoulder-cap isolines of a T-pose arm), and those nodes are no part of the
+// limb's axis. A line along `axis` through the nearest node when fewer than two qualify.
 Line fit_line(const Chain& chain, float lo, float hi, int axis = 2) {
   std::vector<Vec3> pts;
-  for (size_t i = 0; i < chain.size(); ++i)
-    if (chain.node(i)[axis] >= lo && chain.node(i)[axis] <= hi) pts.push_back(chain.node(i));
+  for (size_t i = 0; i < chain.size(); ++i) {
+    const bool in = chain.node(i)[axis] >= lo && chain.node(i)[axis] <= hi;
+    if (in) pts.push_back(chain.node(i));
+    else if (!pts.empty()) break;
+  }
   Line line;
   line.dir = Vec3::Unit(axis);
   if (pts.size() < 2) {

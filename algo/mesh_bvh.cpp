@@ -410,6 +410,10 @@ void for_each_triangle_hit(const Mesh& mesh, const WatertightRay& ray, uint32_t 
     f(*h);
 }
 
+bool usable_ray(const Vec3& origin, const Vec3& dir) {
+  return origin.allFinite() && dir.allFinite() && !dir.isZero(0);
+}
+
 TriangleBvh::Hit to_hit(const RayTriangleHit& h, uint32_t tri) {
   return {static_cast<float>(h.t), tri, h.u, h.v};
 }
@@ -463,7 +467,7 @@ void TriangleBvh::traverse_ray(const Vec3& origin, const Vec3& dir, float t_min,
 
 std::optional<TriangleBvh::Hit> TriangleBvh::first_hit(const Vec3& origin, const Vec3& dir,
                                                        float t_max) const {
-  if (dir.isZero(0) || !(t_max >= 0)) return std::nullopt;
+  if (!usable_ray(origin, dir) || !(t_max >= 0)) return std::nullopt;
   const WatertightRay ray(origin, dir);
   double best_t = std::numeric_limits<double>::infinity();
   uint32_t best_tri = UINT32_MAX;
@@ -489,7 +493,7 @@ std::optional<TriangleBvh::Hit> TriangleBvh::first_hit(const Vec3& origin, const
 
 void TriangleBvh::ray_hits(const Vec3& origin, const Vec3& dir, float t_min, float t_max,
                            std::vector<Hit>& out) const {
-  if (dir.isZero(0) || !(t_min <= t_max)) return;
+  if (!usable_ray(origin, dir) || !(t_min <= t_max)) return;
   const WatertightRay ray(origin, dir);
   traverse_ray(origin, dir, t_min, t_max, [&](const Node& n, float&) {
     for (uint32_t i = n.index; i < n.index + n.count; ++i) {
@@ -509,7 +513,7 @@ void TriangleBvh::all_hits(const Vec3& a, const Vec3& b, std::vector<Hit>& out) 
 
 bool TriangleBvh::segment_crosses_surface(const Vec3& a, const Vec3& b) const {
   const Vec3 dir = b - a;
-  if (dir.isZero(0)) return false;
+  if (!usable_ray(a, dir)) return false;
   const WatertightRay ray(a, dir);
   bool found = false;
   traverse_ray(a, dir, 0.0f, 1.0f, [&](const Node& n, float&) {
@@ -523,7 +527,7 @@ bool TriangleBvh::segment_crosses_surface(const Vec3& a, const Vec3& b) const {
 
 TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& p) const {
   Nearest best{kInf, UINT32_MAX, p};
-  if (nodes_.empty()) return best;
+  if (nodes_.empty() || !p.allFinite()) return best;
   float best_d2 = kInf;
   struct Entry {
     uint32_t node;
@@ -600,7 +604,7 @@ TriangleBvh::Stats TriangleBvh::stats() const {
 
 std::optional<TriangleBvh::Hit> reference_first_hit(const Mesh& mesh, const Vec3& origin,
                                                     const Vec3& dir, float t_max) {
-  if (dir.isZero(0) || !(t_max >= 0)) return std::nullopt;
+  if (!usable_ray(origin, dir) || !(t_max >= 0)) return std::nullopt;
   const WatertightRay ray(origin, dir);
   std::optional<TriangleBvh::Hit> best;
   double best_t = std::numeric_limits<double>::infinity();
@@ -618,7 +622,7 @@ void reference_all_hits(const Mesh& mesh, const Vec3& a, const Vec3& b,
                         std::vector<TriangleBvh::Hit>& out) {
   out.clear();
   const Vec3 dir = b - a;
-  if (dir.isZero(0)) return;
+  if (!usable_ray(a, dir)) return;
   const WatertightRay ray(a, dir);
   for (uint32_t tri = 0; tri < mesh.triangle_count(); ++tri)
     for_each_triangle_hit(mesh, ray, tri, 0.0, 1.0,

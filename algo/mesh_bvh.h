@@ -7,14 +7,16 @@
 // the thread count (partitioning is deterministic and the nodes are renumbered in
 // depth-first order afterwards). Layout: one flat array of 32-byte nodes, left child
 // right after its parent, 32-bit indices; leaves index a permuted triangle-id array.
-// Memory: about 4 + 64/leaf_size bytes a triangle (~16 at 1M triangles); the mesh is
-// referenced, not copied, and must outlive the BVH.
+// Memory: 4 bytes a triangle plus 32 a node; SAH trees end in leaves of 1-2 triangles
+// (~36 bytes a triangle in all), median trees of 2-4 (~21). The mesh is referenced, not
+// copied, and must outlive the BVH.
 //
 // Robustness: ray/triangle tests are watertight (algo/triangle_queries.h): a ray or
 // segment through a shared edge or vertex crosses exactly one of the triangles there.
 // Node boxes are padded outward by a tiny fraction of the mesh's coordinate range so
 // that round-off in the box test never loses a triangle whose edge lies on a box face.
-// All queries are const and thread-safe.
+// All queries are const and thread-safe; non-finite query points or directions get no
+// hits (nearest: the empty answer).
 #pragma once
 
 #include "core/mesh.h"

@@ -2,7 +2,8 @@
 // brute-force references: a watertight ray/triangle test and the closest point on a
 // triangle.
 //
-// Ray/triangle: the watertight test of Woop, Benthin and Wald ("Watertight Ray/Triangle
+// Ray/triangle: the paper's bone test (3.3.2: side of the plane, intersection point,
+// barycentric inside test) in the form of the watertight test of Woop, Benthin and Wald ("Watertight Ray/Triangle
 // Intersection", JCGT 2013) rather than plain Moller-Trumbore, because the inside test
 // counts crossings by parity: a ray through a shared edge or vertex must count exactly
 // once. The ray is turned into a frame where it runs along +z from the origin; every
