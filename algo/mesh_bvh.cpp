@@ -13,7 +13,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -98,13 +97,14 @@ class Builder {
  public:
   Builder(const Mesh& mesh, const BvhOptions& options, float pad)
       : options_(options), refs_(mesh.triangle_count()) {
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.triangle_count(), 4096), [&](const auto& r) {
-      for (uint32_t t = r.begin(); t != r.end(); ++t) {
-        Aabb b;
-        for (uint32_t v : mesh.triangles[t]) b.extend(mesh.positions[v]);
-        refs_[t] = {b.lo - Vec3::Constant(pad), t, b.hi + Vec3::Constant(pad)};
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.triangle_count(), 4096),
+                      [&](const auto& r) {
+                        for (uint32_t t = r.begin(); t != r.end(); ++t) {
+                          Aabb b;
+                          for (uint32_t v : mesh.triangles[t]) b.extend(mesh.positions[v]);
+                          refs_[t] = {b.lo - Vec3::Constant(pad), t, b.hi + Vec3::Constant(pad)};
+                        }
+                      });
   }
 
   void build() {
@@ -241,9 +241,9 @@ class Builder {
         cnt += bins.bin[k][i - 1].count;
         if (cnt == 0 || right_count[i] == 0) continue;
         const float cost =
-            kTraversalCost + kTriangleCost * (half_area(acc) * float(cnt) +
-                                              right_area[i] * float(right_count[i])) /
-                                 parent_area;
+            kTraversalCost +
+            kTriangleCost * (half_area(acc) * float(cnt) + right_area[i] * float(right_count[i])) /
+                parent_area;
         if (cost < best.cost) best = {k, i, cost};
       }
     }
@@ -402,8 +402,8 @@ bool hit_order(const TriangleBvh::Hit& a, const TriangleBvh::Hit& b) {
 }
 
 template <typename F>
-void for_each_triangle_hit(const Mesh& mesh, const WatertightRay& ray, uint32_t tri,
-                           double t_min, double t_max, F&& f) {
+void for_each_triangle_hit(const Mesh& mesh, const WatertightRay& ray, uint32_t tri, double t_min,
+                           double t_max, F&& f) {
   const Tri& v = mesh.triangles[tri];
   if (auto h = ray.intersect(mesh.positions[v[0]], mesh.positions[v[1]], mesh.positions[v[2]],
                              t_min, t_max))

@@ -3,22 +3,23 @@
 // triangle.
 //
 // Ray/triangle: the paper's bone test (3.3.2: side of the plane, intersection point,
-// barycentric inside test) in the form of the watertight test of Woop, Benthin and Wald ("Watertight Ray/Triangle
-// Intersection", JCGT 2013) rather than plain Moller-Trumbore, because the inside test
-// counts crossings by parity: a ray through a shared edge or vertex must count exactly
-// once. The ray is turned into a frame where it runs along +z from the origin; every
-// vertex is projected there by the same float operations whatever triangle it belongs
-// to, and the three 2D edge functions are evaluated in double from those floats, which
-// makes their signs exact (a product of two floats is exact in double, and one rounded
-// subtraction keeps the sign). So a shared edge gets exactly opposite edge-function
-// values in its two triangles. Where an edge function is exactly zero (the ray runs
-// through the edge or a vertex), the tie is broken as if the ray were moved by the
-// infinitesimal (eps, eps^2) in that 2D frame (simulation of simplicity): the moved ray
-// lies strictly inside exactly one of the triangles around the edge or vertex, so the
-// crossing is counted once. Triangles seen edge-on (zero projected area) are never hit;
-// a ray lying in the plane of a surface patch is the one configuration this cannot
-// count right, which is why the inside test uses fixed directions that are not
-// aligned with axes or coordinate planes.
+// barycentric inside test) in the form of the watertight test of Woop, Benthin and
+// Wald ("Watertight Ray/Triangle Intersection", JCGT 2013) rather than plain
+// Moller-Trumbore, because the inside test counts crossings by parity: a ray through
+// a shared edge or vertex must count exactly once. The ray is turned into a frame
+// where it runs along +z from the origin; every vertex is projected there by the same
+// float operations whatever triangle it belongs to, and the three 2D edge functions
+// are evaluated in double from those floats, which makes their signs exact (a product
+// of two floats is exact in double, and one rounded subtraction keeps the sign). So a
+// shared edge gets exactly opposite edge-function values in its two triangles. Where
+// an edge function is exactly zero (the ray runs through the edge or a vertex), the
+// tie is broken as if the ray were moved by the infinitesimal (eps, eps^2) in that 2D
+// frame (simulation of simplicity): the moved ray lies strictly inside exactly one of
+// the triangles around the edge or vertex, so the crossing is counted once. Triangles
+// seen edge-on (zero projected area) are never hit; a ray lying in the plane of a
+// surface patch is the one configuration this cannot count right, which is why the
+// inside test uses fixed directions that are not aligned with axes or coordinate
+// planes.
 #pragma once
 
 #include "core/mesh.h"
@@ -86,7 +87,7 @@ class WatertightRay {
   }
 
   Vec3 origin_, dir_;
-  int kx_ = 0, ky_ = 1, kz_ = 2;  // axis permutation: kz is dir's largest component
+  int kx_ = 0, ky_ = 1, kz_ = 2;    // axis permutation: kz is dir's largest component
   float sx_ = 0, sy_ = 0, sz_ = 1;  // shear taking dir to +z
 };
 

@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
-#include <memory>
+#include <limits>
 #include <random>
 
 namespace bodyskel {
@@ -71,7 +71,8 @@ BENCHMARK(BM_BvhBuild)
 // Rays from inside the sphere in random directions, closest hit (one thread).
 void BM_FirstHit(benchmark::State& state) {
   const TriangleBvh& bvh = bvh_1m();
-  const std::vector<Vec3> origins = random_points(4096, 0.5f, 1), dirs = random_points(4096, 1.0f, 2);
+  const std::vector<Vec3> origins = random_points(4096, 0.5f, 1),
+                          dirs = random_points(4096, 1.0f, 2);
   size_t i = 0, hits = 0;
   for (auto _ : state) {
     const size_t k = i++ & 4095;

@@ -48,7 +48,8 @@ inline Mesh torus(float R, float r, int major, int minor) {
     for (int j = 0; j < minor; ++j) {
       const double u = 2 * pi * i / major, v = 2 * pi * j / minor;
       const double w = R + r * std::cos(v);
-      m.positions.push_back(Vec3(float(w * std::cos(u)), float(w * std::sin(u)), float(r * std::sin(v))));
+      m.positions.push_back(
+          Vec3(float(w * std::cos(u)), float(w * std::sin(u)), float(r * std::sin(v))));
     }
   auto id = [&](int i, int j) { return uint32_t((i % major) * minor + (j % minor)); };
   for (int i = 0; i < major; ++i)
@@ -66,7 +67,9 @@ inline Mesh grid_cube(float h, int n) {
   std::map<std::array<int, 3>, uint32_t> index;
   auto vertex = [&](std::array<int, 3> g) {
     auto [it, fresh] = index.try_emplace(g, m.vertex_count());
-    if (fresh) m.positions.push_back(Vec3(-h + 2 * h * g[0] / n, -h + 2 * h * g[1] / n, -h + 2 * h * g[2] / n));
+    if (fresh)
+      m.positions.push_back(
+          Vec3(-h + 2 * h * g[0] / n, -h + 2 * h * g[1] / n, -h + 2 * h * g[2] / n));
     return it->second;
   };
   for (int axis = 0; axis < 3; ++axis)
@@ -90,7 +93,8 @@ inline Mesh grid_cube(float h, int n) {
 inline Mesh sheet(float h, int n, float z0 = 0) {
   Mesh m;
   for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) m.positions.push_back(Vec3(-h + 2 * h * i / n, -h + 2 * h * j / n, z0));
+    for (int j = 0; j <= n; ++j)
+      m.positions.push_back(Vec3(-h + 2 * h * i / n, -h + 2 * h * j / n, z0));
   auto id = [&](int i, int j) { return uint32_t(i * (n + 1) + j); };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {

@@ -11,7 +11,8 @@ namespace {
 
 // A mesh with its BVH and inside test, kept together (both reference the mesh).
 struct Scene {
-  explicit Scene(Mesh m, InsideTestOptions o = {}) : mesh(std::move(m)), bvh(mesh), test(mesh, bvh, o) {}
+  explicit Scene(Mesh m, InsideTestOptions o = {})
+      : mesh(std::move(m)), bvh(mesh), test(mesh, bvh, o) {}
   Mesh mesh;
   TriangleBvh bvh;
   InsideTest test;
@@ -57,7 +58,8 @@ std::optional<bool> banded(float f, float band) {
 
 TEST(InsideTest, Sphere) {
   const Scene s(shapes::uv_sphere(Vec3(0.1f, -0.2f, 0.3f), 1.0f, 32, 48));
-  check_points(s, [](const Vec3& p) { return banded((p - Vec3(0.1f, -0.2f, 0.3f)).norm() - 1, 0.02f); });
+  check_points(
+      s, [](const Vec3& p) { return banded((p - Vec3(0.1f, -0.2f, 0.3f)).norm() - 1, 0.02f); });
   EXPECT_EQ(s.test.component_count(), 1u);
 }
 
@@ -115,7 +117,7 @@ TEST(InsideTest, SphereWithAHoleStillHoldsItsCentre) {
   int inside = 0;
   for (int i = 0; i < 200; ++i) inside += s.test.inside(Vec3(u(rng), u(rng), u(rng) - 0.2f));
   EXPECT_EQ(inside, 200);
-  EXPECT_FALSE(s.test.inside(Vec3(0, 0, 1.5f)));   // above the hole
+  EXPECT_FALSE(s.test.inside(Vec3(0, 0, 1.5f)));  // above the hole
   EXPECT_FALSE(s.test.inside(Vec3(1.5f, 0, 0)));
 }
 
@@ -141,7 +143,8 @@ TEST(InsideTest, OutsideFractionOfSegments) {
   EXPECT_EQ(s.test.outside_fraction(Vec3::Zero(), Vec3(2, 0, 0), 16), 0.5f);
   EXPECT_EQ(s.test.outside_fraction(Vec3(2, 0, 0), Vec3(3, 0, 0), 4), 1.0f);
   EXPECT_EQ(s.test.outside_fraction(Vec3(2, 0, 0), Vec3::Zero(), 1), 1.0f);  // a only
-  EXPECT_THROW((void)s.test.outside_fraction(Vec3::Zero(), Vec3(1, 0, 0), 0), std::invalid_argument);
+  EXPECT_THROW((void)s.test.outside_fraction(Vec3::Zero(), Vec3(1, 0, 0), 0),
+               std::invalid_argument);
 }
 
 TEST(InsideTest, DirectionsAreSpreadAndOffTheAxes) {
@@ -169,6 +172,7 @@ TEST(InsideTest, RejectsBadSetup) {
   const Mesh empty;
   const TriangleBvh none(empty);
   EXPECT_FALSE(InsideTest(empty, none).inside(Vec3::Zero()));
+  EXPECT_FALSE(InsideTest(a, bvh).inside(Vec3(std::numeric_limits<float>::quiet_NaN(), 0, 0)));
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 
 #include <cstring>
 #include <random>
-#include <set>
 
 namespace bodyskel {
 namespace {
@@ -94,7 +93,7 @@ TEST(WatertightRay, SharedEdgesAndVerticesCountOnce) {
     for (int i = -15; i <= 15; ++i)
       for (int j = -15; j <= 15; ++j) {
         const Vec3 on(i / 16.0f, j / 16.0f, 0);  // vertices, edge midpoints, quad centres
-        const Vec3 a = on - d, b = on + d;        // crosses z = 0 at `on`, at t = 1/2
+        const Vec3 a = on - d, b = on + d;       // crosses z = 0 at `on`, at t = 1/2
         bvh.all_hits(a, b, hits);
         reference_all_hits(m, a, b, ref);
         ASSERT_EQ(hits.size(), 1u) << "dir " << d.transpose() << " at " << on.transpose();
@@ -156,8 +155,9 @@ std::vector<Case> reference_cases() {
   cases.push_back({"grid_cube", shapes::grid_cube(1.0f, 6)});
   cases.push_back({"nested", shapes::merged(shapes::uv_sphere(Vec3::Zero(), 1.0f, 16, 24),
                                             shapes::uv_sphere(Vec3::Zero(), 0.5f, 12, 16))});
-  cases.push_back({"overlapping", shapes::merged(shapes::uv_sphere(Vec3::Zero(), 1.0f, 16, 24),
-                                                 shapes::uv_sphere(Vec3(0.8f, 0, 0), 0.7f, 16, 24))});
+  cases.push_back(
+      {"overlapping", shapes::merged(shapes::uv_sphere(Vec3::Zero(), 1.0f, 16, 24),
+                                     shapes::uv_sphere(Vec3(0.8f, 0, 0), 0.7f, 16, 24))});
   // Triangle soup: overlapping, intersecting, all sizes.
   Mesh soup;
   std::mt19937 rng(7);
@@ -172,7 +172,8 @@ std::vector<Case> reference_cases() {
   return cases;
 }
 
-void expect_same(const std::optional<TriangleBvh::Hit>& a, const std::optional<TriangleBvh::Hit>& b) {
+void expect_same(const std::optional<TriangleBvh::Hit>& a,
+                 const std::optional<TriangleBvh::Hit>& b) {
   ASSERT_EQ(a.has_value(), b.has_value());
   if (!a) return;
   EXPECT_EQ(a->triangle, b->triangle);
@@ -336,6 +337,11 @@ TEST(TriangleBvh, DegenerateQueries) {
   std::vector<TriangleBvh::Hit> hits{{1, 2, 3, 4}};
   bvh.all_hits(Vec3(3, 0, 0), Vec3(3, 1, 0), hits);  // clears what was there
   EXPECT_TRUE(hits.empty());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(bvh.first_hit(Vec3(nan, 0, 0), Vec3(1, 0, 0), kInf));
+  EXPECT_FALSE(bvh.first_hit(Vec3::Zero(), Vec3(0, kInf, 0), kInf));
+  EXPECT_FALSE(bvh.segment_crosses_surface(Vec3::Zero(), Vec3(nan, 5, 0)));
+  EXPECT_EQ(bvh.nearest(Vec3(0, nan, 0)).triangle, UINT32_MAX);
   const auto h = bvh.first_hit(Vec3(0, 0, 0.1f), Vec3(1e-30f, 0, 0), kInf);  // tiny dir
   ASSERT_TRUE(h);
   EXPECT_GT(h->t, 5e29f);
@@ -382,7 +388,8 @@ TEST(ClosestPointOnTriangle, RegionsAndDegenerates) {
   EXPECT_EQ(closest_point_on_triangle(Vec3(-1, 3, 0), a, b, c), c);
   EXPECT_TRUE(closest_point_on_triangle(Vec3(0.5f, -2, 0), a, b, c).isApprox(Vec3(0.5f, 0, 0)));
   EXPECT_TRUE(closest_point_on_triangle(Vec3(1, 1, 0), a, b, c).isApprox(Vec3(0.5f, 0.5f, 0)));
-  EXPECT_TRUE(closest_point_on_triangle(Vec3(0.2f, 0.3f, 5), a, b, c).isApprox(Vec3(0.2f, 0.3f, 0)));
+  EXPECT_TRUE(
+      closest_point_on_triangle(Vec3(0.2f, 0.3f, 5), a, b, c).isApprox(Vec3(0.2f, 0.3f, 0)));
   // Collinear and point-like triangles give finite points on them.
   const Vec3 q = closest_point_on_triangle(Vec3(0.5f, 1, 0), a, b, Vec3(2, 0, 0));
   EXPECT_TRUE(q.isApprox(Vec3(0.5f, 0, 0))) << q.transpose();

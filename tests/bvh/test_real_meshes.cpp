@@ -22,7 +22,8 @@ struct RealModel {
 };
 
 std::optional<RealModel> load_model(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(BODYSKEL_SHARED_DIR) / "datasets/real" / name;
+  const std::filesystem::path dir =
+      std::filesystem::path(BODYSKEL_SHARED_DIR) / "datasets/real" / name;
   if (!std::filesystem::exists(dir / "mesh.obj")) return std::nullopt;
   RealModel m{load_mesh((dir / "mesh.obj").string()), {}};
   std::ifstream in(dir / "joints_gt.json");
