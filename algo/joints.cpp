@@ -255,14 +255,12 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
     const Joint child = static_cast<Joint>(c);
     const auto parent = joint_parent(child);
     if (!parent || bone_inside(inside, J[*parent], J[child], opt.bone_samples)) continue;
-    if (child != Joint::HeadTop && try_move(child)) {
-      ++moved;
-    } else if (try_move(*parent)) {
-      ++moved;
-    } else {
-      ++left;
-    }
+    if ((child != Joint::HeadTop && try_move(child)) || try_move(*parent)) ++moved;
   }
+  // A later move can undo an earlier fix: count what is left at the end.
+  for (int c = 0; c < kJointCount; ++c)
+    if (const auto parent = joint_parent(static_cast<Joint>(c)))
+      left += !bone_inside(inside, J[*parent], J[static_cast<Joint>(c)], opt.bone_samples);
   return moved;
 }
 

@@ -1,0 +1,159 @@
+// The acceptance figures of the joints issue on the seven shared real models, scored by
+// ../shared/tools/score.py, plus the segmentation checks that need no ground truth labels.
+#include "fixtures.h"
+
+#include "algo/inside_test.h"
+#include "algo/mesh_bvh.h"
+#include "pipeline/extract.h"
+#include "pipeline/outputs.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace bodyskel {
+namespace {
+
+namespace fs = std::filesystem;
+
+// This process uses the TBB engine only: it runs the scorer through popen, and a process
+// that forks after touching OpenCL hangs in the child under PoCL.
+nlohmann::json score_set(const std::string& pred_root) {
+  const std::string cmd = "python3 " + std::string(BODYSKEL_SHARED_DIR) + "/tools/score.py --set " + test::real_dir() +
+                          " " + pred_root + " --json";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  EXPECT_NE(pipe, nullptr) << cmd;
+  std::string text;
+  char buf[4096];
+  while (pipe && fgets(buf, sizeof buf, pipe)) text += buf;
+  const int status = pipe ? pclose(pipe) : -1;
+  EXPECT_EQ(status, 0) << cmd << "\n" << text;
+  return nlohmann::json::parse(text);
+}
+
+class RealModels : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::temp_directory_path() / ("bodyskel_real_" + std::to_string(::getpid())));
+    fs::create_directories(*root_);
+    for (const std::string& name : test::real_models()) {
+      Mesh mesh = test::load_real(name);
+      ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+      OutputOptions out;
+      out.glb = out.dae = out.bvh = out.svg = false;  // the export tests cover those
+      write_outputs((*root_ / name).string(), mesh, r, out);
+      results_->emplace(name, std::move(r));
+      meshes_->emplace(name, std::move(mesh));
+    }
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+  static fs::path* root_;
+  static std::map<std::string, ExtractResult>* results_;
+  static std::map<std::string, Mesh>* meshes_;
+};
+fs::path* RealModels::root_ = nullptr;
+std::map<std::string, ExtractResult>* RealModels::results_ = new std::map<std::string, ExtractResult>();
+std::map<std::string, Mesh>* RealModels::meshes_ = new std::map<std::string, Mesh>();
+
+TEST_F(RealModels, AccuracyMeetsTheTargets) {
+  const nlohmann::json scored = score_set(root_->string());
+  const auto& summary = scored["summary"];
+  EXPECT_EQ(summary["models"], 7);
+  EXPECT_EQ(summary["scored"], 7) << summary.dump();
+  EXPECT_TRUE(summary["failed"].empty()) << summary.dump();
+  EXPECT_TRUE(summary["incomplete"].empty()) << summary.dump();
+  EXPECT_LE(summary["mean_core"].get<double>(), 2.5) << summary.dump();
+  for (const auto& row : scored["rows"]) {
+    EXPECT_LE(row["mean_core"].get<double>(), 4.5) << row["model"];
+    // No left/right swaps: the swap-free figure equals the strict one.
+    EXPECT_NEAR(row["mean_core_swapfree"].get<double>(), row["mean_core"].get<double>(), 1e-9) << row["model"];
+    EXPECT_TRUE(row["core_missing"].empty()) << row["model"];
+  }
+}
+
+TEST_F(RealModels, EveryPartHoldsItsEndPointAndLeftIsAnatomicalLeft) {
+  for (const auto& [name, r] : *results_) {
+    const Segmentation& s = r.segmentation;
+    const Mesh& mesh = meshes_->at(name);
+    auto part_of = [&](uint32_t v) { return static_cast<Part>(s.vertex_part[v]); };
+    EXPECT_EQ(part_of(s.head_top), Part::Torso) << name;
+    EXPECT_EQ(part_of(s.hand_tip[0]), Part::LeftArm) << name;
+    EXPECT_EQ(part_of(s.hand_tip[1]), Part::RightArm) << name;
+    EXPECT_EQ(part_of(s.foot_tip[0]), Part::LeftLeg) << name;
+    EXPECT_EQ(part_of(s.foot_tip[1]), Part::RightLeg) << name;
+    // The ground truth's frame says where the anatomical left is.
+    const nlohmann::json gt = nlohmann::json::parse(std::ifstream(test::real_dir() + "/" + name + "/joints_gt.json"));
+    const Vec3 left_axis = SignedAxis::parse(gt["frame"]["anatomical_left"].get<std::string>())->vector();
+    EXPECT_GT(left_axis.dot(mesh.positions[s.hand_tip[0]] - mesh.positions[s.hand_tip[1]]), 0) << name;
+    EXPECT_GT(left_axis.dot(mesh.positions[s.foot_tip[0]] - mesh.positions[s.foot_tip[1]]), 0) << name;
+    EXPECT_GT(r.frame.left.dot(left_axis), 0.99f) << name;
+  }
+}
+
+TEST_F(RealModels, ArmsHoldNoLegVertices) {
+  for (const auto& [name, r] : *results_) {
+    const Segmentation& s = r.segmentation;
+    const Mesh& mesh = meshes_->at(name);
+    const float up_floor = r.frame.floor;
+    // On these models the hands hang no lower than 40 % of stature, so an arm vertex
+    // below 30 % would be a leg vertex taken by an arm.
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+      const Part p = static_cast<Part>(s.vertex_part[v]);
+      if (p != Part::LeftArm && p != Part::RightArm) continue;
+      const float h = (r.frame.to_canonical(mesh.positions[v]).z() - up_floor) / r.frame.stature;
+      ASSERT_GT(h, 0.3f) << name << " vertex " << v;
+    }
+  }
+}
+
+TEST_F(RealModels, BonesStayInsideTheBody) {
+  // Closed single-shell models must have every bone inside; the multi-shell and low-poly
+  // models may keep a few outside, and then the result must say so.
+  for (const auto& [name, r] : *results_) {
+    // In the canonical frame, like the pipeline: on open meshes the ray votes depend on
+    // the frame.
+    const Mesh mesh = canonical_copy(meshes_->at(name), r.frame);
+    const TriangleBvh bvh(mesh);
+    const InsideTest inside(mesh, bvh);
+    int outside = 0;
+    for (int j = 0; j < kJointCount; ++j)
+      if (auto p = joint_parent(static_cast<Joint>(j))) {
+        const Vec3 a = r.canonical_joints[*p], b = r.canonical_joints[static_cast<Joint>(j)], d = b - a;
+        outside += inside.outside_fraction(a + 0.03f * d, b - 0.03f * d, 12) > 0;
+      }
+    EXPECT_EQ(outside, r.bones_outside) << name;
+    if (name.rfind("mh_", 0) == 0 || name == "cesiumman") EXPECT_EQ(outside, 0) << name;
+    if (outside > 0) {
+      const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(),
+                                      [](const std::string& w) { return w.find("leave the body") != std::string::npos; });
+      EXPECT_TRUE(warned) << name;
+    }
+  }
+}
+
+TEST_F(RealModels, SkirtIsReported) {
+  const ExtractResult& r = results_->at("mh_female_skirt");
+  EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+  EXPECT_FALSE(r.warnings.empty());
+  EXPECT_EQ(results_->at("mh_female").segmentation.crotch_source, "slices");
+}
+
+TEST_F(RealModels, JointsJsonHasTheContractKeys) {
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(*root_ / "mh_male" / "joints.json"));
+  for (const char* key : {"joints", "parents", "units", "up_axis", "frame", "warnings", "timings"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["joints"].size(), 21u);
+  EXPECT_EQ(j["parents"].size(), 20u);
+  EXPECT_EQ(j["parents"]["left_elbow"], "left_shoulder");
+  EXPECT_EQ(j["up_axis"], "+y");
+  EXPECT_TRUE(fs::exists(*root_ / "mh_male" / "curve_skeleton.obj"));
+}
+
+}  // namespace
+}  // namespace bodyskel
