@@ -61,7 +61,7 @@ class TbbLevelSets final : public LevelSetEngine {
                             pass(c, table.data() + size_t(c) * stride);
                         });
     };
-    each_chunk([&](uint32_t c, uint32_t* row) { lk::bs_count_chunk(&kq, c, row, cut.get()); });
+    each_chunk([&](uint32_t c, uint32_t* row) { lk::bs_count_chunk(&kq, c, nullptr, row, cut.get()); });
 
     std::vector<uint32_t> totals(query.spacing.count);
     tbb::parallel_for(uint32_t(0), query.spacing.count, [&](uint32_t k) {

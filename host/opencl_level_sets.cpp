@@ -43,6 +43,17 @@ cl_uint set_query_args(cl::Kernel& k, const LevelSetPlan& plan, const cl::Buffer
 
 }  // namespace
 
+size_t OpenClLevelSets::group_size(const cl::Kernel& kernel, size_t wanted) const {
+  return std::min<size_t>(
+      wanted, kernel.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(context_->device()));
+}
+
+cl::NDRange OpenClLevelSets::padded(size_t work_items, const cl::Kernel& kernel,
+                                    size_t wanted) const {
+  const size_t g = group_size(kernel, wanted);
+  return cl::NDRange((work_items + g - 1) / g * g);
+}
+
 OpenClLevelSets::OpenClLevelSets(std::shared_ptr<const OpenClContext> context)
     : context_(std::move(context)) {}
 
@@ -69,14 +80,26 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
     const cl::Buffer* subset_arg = plan.subset().empty() ? nullptr : &subset;
     cl::Buffer table(ctx, CL_MEM_READ_WRITE, size_t(plan.table_entries()) * sizeof(uint32_t));
     cl::Buffer cut(ctx, CL_MEM_READ_WRITE, size_t(plan.items) * sizeof(uint32_t));
+    cl::Buffer ranges(ctx, CL_MEM_READ_WRITE, size_t(plan.items) * sizeof(uint32_t));
     std::vector<uint32_t> totals(levels);
     cl::Buffer totals_buf = wrap(ctx, CL_MEM_WRITE_ONLY, totals.data(), totals.size());
 
-    // One work-item per work-group: each runs a serial loop over its chunk, so there is
-    // nothing to vectorise across work-items, and PoCL spreads work-groups over cores.
+    // The per-item ranges: data-parallel, vectorised by PoCL across a work-group.
+    static constexpr const char* kRangeKernels[2][2] = {
+        {"level_sets_range_slices", "level_sets_range_slices_subset"},
+        {"level_sets_range_field", "level_sets_range_field_subset"}};
+    cl::Kernel range = context_->make_kernel(kRangeKernels[query.use_field][subset_arg != nullptr]);
+    cl_uint arg = set_query_args(range, plan, positions, indices, field_arg, subset_arg);
+    range.setArg(arg, ranges);
+    queue.enqueueNDRangeKernel(range, cl::NullRange, padded(plan.items, range, 256),
+                               cl::NDRange(group_size(range, 256)));
+
+    // Count and write: one work-item per work-group, each a serial loop over its chunk
+    // (nothing to vectorise across work-items); PoCL spreads work-groups over cores.
     const cl::NDRange one(1);
     cl::Kernel count = context_->make_kernel("level_sets_count");
-    cl_uint arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg);
+    arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg);
+    count.setArg(arg++, ranges);
     count.setArg(arg++, table);
     count.setArg(arg, cut);
     queue.enqueueNDRangeKernel(count, cl::NullRange, cl::NDRange(plan.chunks), one);
@@ -87,11 +110,8 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
     scan.setArg(2, table);
     scan.setArg(3, totals_buf);
     // Work-groups of several levels: there may be millions of levels.
-    const size_t group = std::min<size_t>(
-        64, scan.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(context_->device()));
-    queue.enqueueNDRangeKernel(scan, cl::NullRange,
-                               cl::NDRange((size_t(levels) + group - 1) / group * group),
-                               cl::NDRange(group));
+    queue.enqueueNDRangeKernel(scan, cl::NullRange, padded(levels, scan, 64),
+                               cl::NDRange(group_size(scan, 64)));
     void* mapped = queue.enqueueMapBuffer(totals_buf, CL_TRUE, CL_MAP_READ, 0,
                                           totals.size() * sizeof(uint32_t));
     set_level_offsets(query.spacing, totals, out);

@@ -1,9 +1,10 @@
-// The OpenCL implementation of the level-set primitive (core/level_sets.h): the count,
-// scan and write passes of kernels/level_set_triangle.h as three kernels of
-// kernels/level_sets.cl, one work-item per chunk of triangles. Mesh positions, indices,
-// field and the result arrays are zero-copy buffers (CL_MEM_USE_HOST_PTR) over the
-// caller's memory; only the chunks x levels histogram table and the list of cut items
-// are device memory.
+// The OpenCL implementation of the level-set primitive (core/level_sets.h): the passes
+// of kernels/level_set_triangle.h as kernels of kernels/level_sets.cl: per-item level
+// ranges (one work-item per triangle, vectorised by PoCL), then count, scan and write
+// (one work-item per chunk of triangles, or per level). Mesh positions, indices, field
+// and the result arrays are zero-copy buffers (CL_MEM_USE_HOST_PTR) over the caller's
+// memory; only the ranges, the list of cut items (4 bytes per triangle each) and the
+// chunks x levels histogram table are device memory.
 //
 // algo/level_sets.h wraps this as a LevelSetEngine; use that unless you need the OpenCL
 // engine by itself.
@@ -33,6 +34,11 @@ class OpenClLevelSets {
   const OpenClContext& context() const { return *context_; }
 
  private:
+  // `wanted` work-items per group, or fewer where the kernel allows fewer.
+  size_t group_size(const cl::Kernel& kernel, size_t wanted) const;
+  // work_items rounded up to a multiple of group_size(kernel, wanted).
+  cl::NDRange padded(size_t work_items, const cl::Kernel& kernel, size_t wanted) const;
+
   std::shared_ptr<const OpenClContext> context_;
 };
 

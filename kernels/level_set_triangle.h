@@ -16,12 +16,13 @@
 // Identical cut decisions on every backend: s = (x*dx + y*dy) + z*dz and v_k are computed
 // by the same IEEE operations in the same order, without contraction into FMA (the
 // pragma below for OpenCL; -ffp-contract=off for the C++ twin, see CMakeLists.txt). The
-// first cut level is found by a division estimate and then corrected by exact
-// comparisons against v_k, so division rounding never decides a cut.
+// range of cutting levels is estimated with 1 / step and then corrected by exact
+// comparisons against v_k, so the estimate's rounding never decides a cut.
 //
 // Work is split into chunks of consecutive query items (triangles, or subset entries).
-// Three passes, no atomics: count (each chunk builds its per-level histogram row and
-// lists its cut items), scan (each level scans its column over chunks, giving each
+// Three passes, no atomics (OpenCL runs a vectorised per-item range kernel ahead of the
+// count pass; the twin computes the same ranges inside it): count (each chunk builds its
+// per-level histogram row and lists its cut items), scan (each level scans its column over chunks, giving each
 // chunk's first slot inside the level), write (each chunk writes the segments of its
 // listed items; within a level, chunks and items are in ascending order, so the output
 // is grouped by level then by triangle, deterministically). Usually only a small share
@@ -158,6 +159,53 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   return t;
 }
 
+// A level range packed into one word: (first cutting level << 8) | count; 0: not cut.
+// Count BS_RANGE_EXACT: the quick path below could not settle the range (rare), or it
+// holds 255 levels or more; bs_load_triangle decides then.
+#define BS_RANGE_EXACT 255u
+
+// v_k for an integer-valued float k: the same operations as bs_level_value.
+BS_INLINE float bs_level_valuef(const bs_query* q, float k) { return q->first + k * q->step; }
+
+// The cutting range of `item` as bs_load_triangle finds it, but without loops or
+// data-dependent branches, so that PoCL vectorises the range kernel across work-items:
+// one correction step each way from the estimates, then a check that both bounds are
+// exact. Level indices are integer-valued floats here (exact below 2^24).
+BS_INLINE bs_uint bs_item_range(const bs_query* q, bs_uint item) {
+  const bs_uint tri = q->subset ? q->subset[item] : item;
+  BS_GLOBAL const bs_uint* idx = q->indices + 3 * (size_t)tri;
+  const float s0 = bs_scalar(q, idx[0]), s1 = bs_scalar(q, idx[1]), s2 = bs_scalar(q, idx[2]);
+  float lo_s = s0 < s1 ? s0 : s1;
+  lo_s = s2 < lo_s ? s2 : lo_s;
+  float hi_s = s0 > s1 ? s0 : s1;
+  hi_s = s2 > hi_s ? s2 : hi_s;
+  // Written so that NaN fails too; non-finite scalars are replaced to keep the
+  // arithmetic below defined, and the triangle reported as not cut.
+  const int finite = lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX;
+  lo_s = finite ? lo_s : 0.0f;
+  hi_s = finite ? hi_s : 0.0f;
+  const float n = (float)q->levels;
+  // lo: the first k with v_k > lo_s; hi: the last k with v_k <= hi_s.
+  float lo = (lo_s - q->first) * q->inv_step + 1.0f;
+  lo = lo < 0.0f ? 0.0f : (lo > n ? n : lo);
+  lo = (float)(bs_int)lo;
+  lo = lo > 0.0f && bs_level_valuef(q, lo - 1.0f) > lo_s ? lo - 1.0f : lo;
+  lo = lo < n && bs_level_valuef(q, lo) <= lo_s ? lo + 1.0f : lo;
+  float hi = (hi_s - q->first) * q->inv_step;
+  hi = hi < -1.0f ? -1.0f : (hi > n - 1.0f ? n - 1.0f : hi);
+  hi = (float)(bs_int)hi;
+  hi = hi + 1.0f < n && bs_level_valuef(q, hi + 1.0f) <= hi_s ? hi + 1.0f : hi;
+  hi = hi >= 0.0f && bs_level_valuef(q, hi) > hi_s ? hi - 1.0f : hi;
+  const int exact = (lo == 0.0f || bs_level_valuef(q, lo - 1.0f) <= lo_s) &&
+                    (lo == n || bs_level_valuef(q, lo) > lo_s) &&
+                    (hi < 0.0f || bs_level_valuef(q, hi) <= hi_s) &&
+                    (hi + 1.0f >= n || bs_level_valuef(q, hi + 1.0f) > hi_s);
+  const float count = hi - lo + 1.0f;
+  if (!finite || (exact && count <= 0.0f)) return 0;
+  if (!exact || count >= (float)BS_RANGE_EXACT) return BS_RANGE_EXACT;
+  return ((bs_uint)lo << 8) | (bs_uint)count;
+}
+
 // The point where level value v crosses the edge between vertices va and vb (scalars
 // sa, sb), and the edge's key. Computed from the lower vertex index to the higher.
 BS_INLINE bs_ulong bs_edge_point(const bs_query* q, bs_uint va, float sa, bs_uint vb, float sb,
@@ -212,18 +260,26 @@ BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
 // Pass 1: row[k] = number of segments chunk c has in level k (k < levels), and
 // row[levels] = how many of its items are cut, listed ascending in cut[first item of
 // the chunk ...]. The row (stride entries) and that part of `cut` belong to this chunk
-// alone. The row is built as a difference array, then prefix-summed; unsigned
-// wrap-around in the differences is harmless.
-BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* row,
-                              BS_GLOBAL bs_uint* cut) {
+// alone. `ranges` holds bs_item_range per item (computed by a vectorised kernel), or is
+// null: then they are computed here. The row is built as a difference array, then
+// prefix-summed; unsigned wrap-around in the differences is harmless.
+BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL const bs_uint* ranges,
+                              BS_GLOBAL bs_uint* row, BS_GLOBAL bs_uint* cut) {
   for (bs_uint k = 0; k < q->stride; ++k) row[k] = 0;
   const bs_uint begin = c * q->chunk, end = bs_chunk_end(q, c);
   bs_uint listed = 0;
   for (bs_uint item = begin; item < end; ++item) {
-    const bs_tri t = bs_load_triangle(q, item);
-    if (t.hi < t.lo) continue;
-    row[t.lo] += 1;
-    row[t.hi + 1] -= 1;
+    const bs_uint r = ranges ? ranges[item] : bs_item_range(q, item);
+    if (r == 0) continue;
+    bs_int lo = (bs_int)(r >> 8), count = (bs_int)(r & 255u);
+    if (count == (bs_int)BS_RANGE_EXACT) {
+      const bs_tri t = bs_load_triangle(q, item);
+      if (t.hi < t.lo) continue;
+      lo = t.lo;
+      count = t.hi - t.lo + 1;
+    }
+    row[lo] += 1;
+    row[lo + count] -= 1;
     cut[begin + listed++] = item;
   }
   bs_uint running = 0;

@@ -487,6 +487,26 @@ TEST(EdgeCases, ManyLevelsUseFewerChunks) {
   expect_backends_agree(q, opencl_engine(&why), "1.5M levels");
 }
 
+TEST(EdgeCases, DenseAndCollidingLevels) {
+  std::string why;
+  const LevelSetEngine* cl = opencl_engine(&why);
+  // Thousands of levels per triangle: beyond what one packed range word holds.
+  const Mesh coarse = uv_sphere(6, 8);
+  const LevelSetQuery dense = LevelSetQuery::slices(coarse, Vec3::UnitZ(), {-1.0f, 1e-4f, 20000});
+  check_contract(dense, reference_level_sets(dense));
+  expect_backends_agree(dense, cl, "dense levels");
+  // Steps far below the float spacing at the level values: runs of consecutive levels
+  // round to the same value, so estimates from 1 / step are many levels off.
+  const Mesh m = uv_sphere(20, 40);
+  std::vector<float> field(m.vertex_count());
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) field[v] = 1000.0f + 0.01f * m.positions[v].z();
+  const LevelSetQuery colliding = LevelSetQuery::isolines(m, field, {999.99f, 1e-6f, 20000});
+  const LevelSets ref = reference_level_sets(colliding);
+  EXPECT_GT(ref.segments.size(), 0u);
+  check_contract(colliding, ref);
+  expect_backends_agree(colliding, cl, "colliding levels");
+}
+
 // --- threads, factory, context -----------------------------------------------------
 
 TEST(Threads, ConcurrentComputeOnOneEngine) {
