@@ -89,4 +89,31 @@ double winding_number(const Mesh& mesh, const Vec3& p) {
   return total / (4.0 * std::numbers::pi);
 }
 
+uint32_t slice_loops(const Mesh& mesh, const Vec3& up, float height) {
+  std::unordered_map<uint64_t, uint32_t> edge_owner;  // crossing edge -> first triangle seen
+  std::vector<uint32_t> parent(mesh.triangles.size());
+  for (uint32_t t = 0; t < parent.size(); ++t) parent[t] = t;
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<uint8_t> cut(mesh.triangles.size(), 0);
+  for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Tri& f = mesh.triangles[t];
+    float s[3];
+    for (int k = 0; k < 3; ++k) s[k] = mesh.positions[f[k]].dot(up);
+    if (!(std::min({s[0], s[1], s[2]}) < height && height <= std::max({s[0], s[1], s[2]}))) continue;
+    cut[t] = 1;
+    for (int k = 0; k < 3; ++k) {
+      float a = s[k], b = s[(k + 1) % 3];
+      if ((a >= height) == (b >= height)) continue;
+      auto [it, fresh] = edge_owner.emplace(edge_key(f[k], f[(k + 1) % 3]), t);
+      if (!fresh) parent[find(t)] = find(it->second);
+    }
+  }
+  uint32_t loops = 0;
+  for (uint32_t t = 0; t < parent.size(); ++t) loops += cut[t] && find(t) == t;
+  return loops;
+}
+
 }  // namespace bodyskel::test

@@ -28,4 +28,8 @@ TopologyReport topology(const Mesh& mesh);
 // Generalised winding number of the mesh around p (1 inside a closed outward mesh, 0 outside).
 double winding_number(const Mesh& mesh, const Vec3& p);
 
+// Closed loops in which the plane dot(p, up) = height cuts the mesh (triangles with
+// min < height <= max, joined across the edges the plane crosses).
+uint32_t slice_loops(const Mesh& mesh, const Vec3& up, float height);
+
 }  // namespace bodyskel::test
