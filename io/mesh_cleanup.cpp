@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace bodyskel {
 
@@ -199,6 +200,8 @@ bool is_degenerate(const Mesh& m, const Tri& t, double twice_area_threshold) {
 }
 
 CleanupReport weld_and_clean(Mesh& m, const LoadOptions& opt) {
+  if (!(opt.weld_tolerance >= 0.0) || !std::isfinite(opt.weld_tolerance))
+    throw std::invalid_argument("LoadOptions::weld_tolerance must be a finite number >= 0");
   CleanupReport report;
   const uint32_t n = m.vertex_count();
   const size_t nt = m.triangles.size();

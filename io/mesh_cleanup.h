@@ -29,7 +29,8 @@ struct CleanupReport {
 };
 
 // Cleans `m` in place as `opt` says and records welded/dropped counts in m.meta.
-// Throws InputError (naming m.meta.source_path) when a coordinate is NaN or infinite.
+// Throws InputError (naming m.meta.source_path) when a coordinate is NaN or infinite,
+// std::invalid_argument when opt.weld_tolerance is negative or not finite.
 // Parallel (TBB) except the weld's hash insertion, which is sequential to keep the
 // greedy first-occurrence rule. Leaves an empty mesh empty; deciding that "no
 // triangles" is an error is the caller's.

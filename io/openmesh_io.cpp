@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/file_util.h"
+#include "io/obj_fast_reader.h"
 #include "io/ply_header.h"
 
 #include <Eigen/Geometry>
@@ -20,6 +21,9 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -43,42 +47,61 @@ std::mutex& openmesh_mutex() {
   return m;
 }
 
-// Redirects omerr/omlog/omout into a string for the duration of one call, so nothing is
-// printed and the messages can go into the exception.
-class LogCapture {
+// Routes OpenMesh's omerr/omlog/omout into a string while a bodyskel call runs (to put
+// the messages into the exception and print nothing), to std::cerr otherwise. Connected
+// once for the process: OpenMesh's streams do not free a target on disconnect, so
+// connecting per call would leak.
+class LogRouter {
  public:
-  LogCapture() {
-    for (int i = 0; i < 3; ++i) {
-      detached_[i] = stream(i).disconnect(std::cerr) || stream(i).disconnect(std::clog) ||
-                     stream(i).disconnect(std::cout);
-      stream(i).connect(buffer_);
+  static LogRouter& instance() {
+    static LogRouter router;
+    return router;
+  }
+  std::string* capture = nullptr;  // set only under openmesh_mutex()
+  friend LogRouter& operator<<(LogRouter& r, const std::string& text) {
+    if (r.capture) *r.capture += text;
+    else std::cerr << text;
+    return r;
+  }
+
+ private:
+  LogRouter() {
+    for (OpenMesh::mostream* s : {&omerr(), &omlog(), &omout()}) {
+      s->disconnect(std::cerr);
+      s->disconnect(std::clog);
+      s->disconnect(std::cout);
+      s->connect(*this);
     }
   }
+};
+
+// Captures OpenMesh's log for the duration of one call (the caller holds the mutex).
+class LogCapture {
+ public:
+  LogCapture() { LogRouter::instance().capture = &text_; }
   ~LogCapture() {
-    for (int i = 0; i < 3; ++i) {
-      stream(i).flush();
-      stream(i).disconnect(buffer_);
-      if (detached_[i]) stream(i).connect(i == 0 ? std::cerr : i == 1 ? std::clog : std::cout);
-    }
+    flush();
+    LogRouter::instance().capture = nullptr;
   }
   LogCapture(const LogCapture&) = delete;
   LogCapture& operator=(const LogCapture&) = delete;
 
   // The captured text on one line, trimmed.
   std::string text() {
-    for (int i = 0; i < 3; ++i) stream(i).flush();
-    std::string s = buffer_.str();
+    flush();
+    std::string s = text_;
     std::replace(s.begin(), s.end(), '\n', ' ');
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
   }
 
  private:
-  static OpenMesh::mostream& stream(int i) {
-    return i == 0 ? omerr() : i == 1 ? omlog() : omout();
+  static void flush() {
+    omerr().flush();
+    omlog().flush();
+    omout().flush();
   }
-  std::ostringstream buffer_;
-  bool detached_[3] = {false, false, false};
+  std::string text_;
 };
 
 // Collects what OpenMesh's readers produce into flat arrays. Polygons are fan-triangulated
@@ -302,41 +325,104 @@ std::string strip_comments(std::string text) {
   return text;
 }
 
-// Header: [ST][C][N][4][n]OFF keyword, then "nv nf ne".
+// Non-empty lines of a text, each split into whitespace-separated words.
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  bool next(std::vector<std::string_view>& words) {
+    while (pos_ < text_.size()) {
+      size_t eol = text_.find('\n', pos_);
+      if (eol == std::string_view::npos) eol = text_.size();
+      const std::string_view line = text_.substr(pos_, eol - pos_);
+      pos_ = eol + 1;
+      ++line_;
+      words.clear();
+      size_t i = 0;
+      while (i < line.size()) {
+        while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+        size_t j = i;
+        while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+        if (j > i) words.push_back(line.substr(i, j - i));
+        i = j;
+      }
+      if (!words.empty()) return true;
+    }
+    return false;
+  }
+  uint64_t line() const { return line_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  uint64_t line_ = 0;
+};
+
+bool to_uint(std::string_view w, uint64_t& v) {
+  auto [p, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
+  return ec == std::errc() && p == w.data() + w.size();
+}
+
+// Checks the OFF structure line by line before OpenMesh reads it: OpenMesh reads past
+// the end of a short body (making faces of whatever memory it finds) and trusts each
+// face's corner count (a forged one allocates gigabytes). Header: OFF alone on a line,
+// then "nv nf ne"; then nv lines "x y z"; then nf lines "n i1 .. in".
 Expected check_off(const std::string& path, const std::string& text) {
-  std::istringstream s(text.substr(0, 1 << 12));
-  std::string word;
-  s >> word;
-  if (word.size() < 3 || word.compare(word.size() - 3, 3, "OFF") != 0)
+  Lines lines(text);
+  std::vector<std::string_view> w;
+  if (!lines.next(w) || w[0].size() < 3 || w[0].substr(w[0].size() - 3) != "OFF")
     throw InputError(path, "OFF file does not start with an OFF keyword");
-  if (word.find('4') != std::string::npos || word.find('n') != std::string::npos)
-    throw InputError(path, "only 3D OFF files are supported (found '" + word + "')");
+  // Variants with per-vertex normals, colours or texture coordinates change how many
+  // values OpenMesh reads per line; a mismatch makes it read one face's values as the
+  // next face's corner count. Only plain OFF is accepted, and checked value by value.
+  if (w[0] != "OFF")
+    throw InputError(path, "only plain OFF is supported, not '" + std::string(w[0].substr(0, 16)) + "'",
+                     "convert it to PLY or OBJ");
+  // OpenMesh reads the counts from the line after the keyword, whatever follows it.
+  if (w.size() > 1) throw InputError(path, "OFF keyword must be alone on the first line, counts on the next");
+  std::vector<std::string_view> counts;
+  if (!lines.next(counts)) throw InputError(path, "OFF header has no vertex and face counts");
+  if (counts[0] == "BINARY") throw InputError(path, "binary OFF is not supported; convert to PLY");
   Expected e;
-  std::string token;
-  s >> token;
-  if (token == "BINARY") throw InputError(path, "binary OFF is not supported; convert to PLY");
-  std::istringstream counts(token);
-  counts >> e.vertices;
-  s >> e.faces;
-  if (counts.fail() || s.fail()) throw InputError(path, "OFF header has no vertex and face counts");
-  // A vertex takes at least 6 bytes ("0 0 0\n"), a face at least 8 ("3 0 1 2\n").
+  uint64_t edges = 0;
+  if (counts.size() != 3 || !to_uint(counts[0], e.vertices) || !to_uint(counts[1], e.faces) || !to_uint(counts[2], edges))
+    throw InputError(path, "OFF counts line must be 'vertices faces edges'");
+  const std::string declared = "header declares " + std::to_string(e.vertices) + " vertices and " +
+                               std::to_string(e.faces) + " faces";
+  // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line at least 8.
   const uint64_t size = text.size();
   if (e.vertices > size / 6 || e.faces > size / 8 || e.vertices * 6 + e.faces * 8 > size)
-    throw InputError(path, "truncated OFF: header declares " + std::to_string(e.vertices) + " vertices and " +
-                               std::to_string(e.faces) + " faces, more than the file can hold");
-  // OpenMesh reads past the end when the body is short (and makes faces of whatever
-  // memory it finds), so count: every vertex has 3 numbers, every face at least 4.
-  uint64_t tokens = 0;
-  bool in_token = false;
-  for (char c : text) {
-    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r';
-    if (!space && !in_token) ++tokens;
-    in_token = !space;
+    throw InputError(path, "truncated OFF: " + declared + ", more than the file can hold");
+  // Every value must parse: a failed extraction leaves OpenMesh's stream failing and its
+  // loops running on stale counts.
+  auto where = [&] { return "OFF line " + std::to_string(lines.line()) + ": "; };
+  auto all_numbers = [&] {
+    for (size_t k = 0; k < w.size(); ++k) {
+      double x = 0.0;
+      const char* b = w[k].data() + (w[k][0] == '+' ? 1 : 0);
+      auto [p, ec] = std::from_chars(b, w[k].data() + w[k].size(), x);
+      if (ec != std::errc() || p != w[k].data() + w[k].size())
+        throw InputError(path, where() + "'" + std::string(w[k].substr(0, 32)) + "' is not a number");
+      if (!std::isfinite(x)) throw InputError(path, where() + "non-finite coordinate '" + std::string(w[k].substr(0, 32)) + "'");
+    }
+  };
+  for (uint64_t v = 0; v < e.vertices; ++v) {
+    if (!lines.next(w)) throw InputError(path, "truncated OFF: " + declared + ", vertex " + std::to_string(v) + " is missing");
+    if (w.size() != 3) throw InputError(path, where() + "a vertex line must hold exactly three coordinates");
+    all_numbers();
   }
-  const uint64_t header_tokens = 4;  // keyword and the three counts
-  if (tokens < header_tokens + 3 * e.vertices + 4 * e.faces)
-    throw InputError(path, "truncated OFF: header declares " + std::to_string(e.vertices) + " vertices and " +
-                               std::to_string(e.faces) + " faces, the file has too few numbers for them");
+  for (uint64_t f = 0; f < e.faces; ++f) {
+    if (!lines.next(w)) throw InputError(path, "truncated OFF: " + declared + ", face " + std::to_string(f) + " is missing");
+    uint64_t n = 0;
+    if (!to_uint(w[0], n) || n != w.size() - 1)
+      throw InputError(path, where() + "face " + std::to_string(f) + " must list exactly the " +
+                                 "corners it declares (face colours are not supported)");
+    for (size_t k = 1; k <= n; ++k) {
+      uint64_t idx = 0;
+      if (!to_uint(w[k], idx) || idx >= e.vertices)
+        throw InputError(path, where() + "face " + std::to_string(f) + " references vertex " + std::string(w[k].substr(0, 32)) +
+                                   ", but the file has " + std::to_string(e.vertices) + " vertices");
+    }
+  }
   e.known = true;
   return e;
 }
@@ -369,15 +455,24 @@ Mesh read_with_openmesh(const std::string& path, const std::string& ext) {
   const uint64_t size = checked_file_size(path);
   omio::Options opt = omio::Options::Default;
   Expected expected;
+  bool expected_triangles = false;  // expected.faces counts triangles (OBJ), not polygons
   std::unique_ptr<std::istream> in;
   if (ext == ".off") {
     std::string text = strip_comments(read_file(path));
     expected = check_off(path, text);
     in = std::make_unique<std::istringstream>(std::move(text));
+  } else if (ext == ".obj") {
+    // OpenMesh's OBJ reader aborts (an assert) on some malformed face lines and skips
+    // vertex lines it cannot parse (nan, inf), silently shifting later indices. The
+    // fast parser checks the file first and gives the counts OpenMesh must reach.
+    const Mesh check = parse_obj(read_file(path), path);
+    expected = {true, check.positions.size(), check.triangles.size()};
+    expected_triangles = true;
+    in = std::make_unique<std::ifstream>(path, std::ios::binary);
   } else {
     if (ext == ".ply") expected = check_ply(path, size, opt);
     else if (ext == ".stl") check_stl(path, size, opt);
-    else if (ext != ".obj") throw InputError(path, "OpenMesh path does not read '" + ext + "'");
+    else throw InputError(path, "OpenMesh path does not read '" + ext + "'");
     in = std::make_unique<std::ifstream>(path, std::ios::binary);
   }
   if (!*in) throw InputError(path, "cannot open file");
@@ -404,7 +499,13 @@ Mesh read_with_openmesh(const std::string& path, const std::string& ext) {
     throw InputError(path, "face " + std::to_string(importer.bad_face) + " references vertex " +
                                std::to_string(importer.bad_index) + ", but the file has " +
                                std::to_string(importer.positions.size()) + " vertices");
-  if (expected.known && (importer.positions.size() < expected.vertices || importer.faces < expected.faces))
+  if (expected_triangles && (importer.positions.size() != expected.vertices || importer.triangles.size() != expected.faces))
+    throw InputError(path, "OpenMesh read " + std::to_string(importer.positions.size()) + " vertices and " +
+                               std::to_string(importer.triangles.size()) + " triangles, the file has " +
+                               std::to_string(expected.vertices) + " and " + std::to_string(expected.faces) +
+                               " (OpenMesh skips lines it cannot parse, such as nan or inf)");
+  if (!expected_triangles && expected.known &&
+      (importer.positions.size() < expected.vertices || importer.faces < expected.faces))
     throw InputError(path, "truncated: header declares " + std::to_string(expected.vertices) + " vertices and " +
                                std::to_string(expected.faces) + " faces, file holds " +
                                std::to_string(importer.positions.size()) + " and " + std::to_string(importer.faces));

@@ -92,7 +92,8 @@ PlyHeader parse_ply_header(std::string_view bytes, const std::string& path) {
     if (line_no == 1 || w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "end_header") break;
     if (w[0] == "format") {
-      if (w.size() < 2) throw fail("'format' without a value" + where);
+      // The only PLY version is 1.0; OpenMesh's header parser loops on anything else.
+      if (w.size() != 3 || w[2] != "1.0") throw fail("format line must be '<encoding> 1.0'" + where);
       if (w[1] == "ascii") header.encoding = PlyEncoding::Ascii;
       else if (w[1] == "binary_little_endian") header.encoding = PlyEncoding::BinaryLittleEndian;
       else if (w[1] == "binary_big_endian") header.encoding = PlyEncoding::BinaryBigEndian;

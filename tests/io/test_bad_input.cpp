@@ -21,7 +21,6 @@ struct BadFile {
   std::string name;     // file name, extension included
   std::string bytes;
   std::string problem;  // substring the message must contain
-  bool reference_detects = true;  // the OpenMesh path also reports it (OBJ/PLY/STL/OFF)
 };
 
 std::string ply_header(const std::string& format, uint64_t nv, uint64_t nf) {
@@ -158,11 +157,14 @@ std::vector<BadFile> corpus() {
       {"index.dae", collada("0 0 0 1 0 0 0 1 0", "0 1 3"), "out of range"},
       {"index.gltf", gltf([](tinygltf::Model& g) { g.buffers[0].data[36 + 4] = 9; }), "out of range"},
       // Non-finite coordinates.
-      {"nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", "non-finite", false},
-      {"inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n", "non-finite", false},
+      {"nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+      {"inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n", "non-finite"},
       {"nan_le.ply", binary_ply(false, std::numeric_limits<float>::quiet_NaN()), "non-finite"},
-      {"nan_ascii.ply", ply_header("ascii", 3, 1) + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "non-finite", false},
+      {"nan_ascii.ply", ply_header("ascii", 3, 1) + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "non-finite"},
       {"inf.stl", binary_stl(1, 1, std::numeric_limits<float>::infinity()), "non-finite"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+      {"colour.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 255 0 0\n", "face colours are not supported"},
+      {"coff.off", "COFF\n3 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n", "only plain OFF"},
       {"nan.dae", collada("0 0 0 1 NaN 0 0 1 0", "0 1 2"), "non-finite"},
       {"inf.gltf", gltf([](tinygltf::Model& g) {
          const float inf = std::numeric_limits<float>::infinity();
@@ -211,7 +213,7 @@ TEST(BadInput, EveryCaseIsAOneLineInputErrorNamingTheFile) {
     expect_input_error(path, {}, f.problem, true);
     const std::string ext = std::filesystem::path(f.name).extension().string();
     const bool openmesh_format = ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off";
-    if (openmesh_format && f.reference_detects) {
+    if (openmesh_format) {
       LoadOptions reference;
       reference.use_fast_readers = false;
       expect_input_error(path, reference, f.problem, false);  // OpenMesh's own wording differs
