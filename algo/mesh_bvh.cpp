@@ -110,7 +110,8 @@ class Builder {
   void build() {
     if (refs_.empty()) return;
     nodes_.grow_by(1);
-    build_node(0, 0, static_cast<uint32_t>(refs_.size()), 0);
+    const uint32_t n = static_cast<uint32_t>(refs_.size());
+    build_node(0, 0, n, 0, bounds_of(0, n));
   }
 
   // Depth-first renumbering: makes the layout independent of task scheduling and puts
@@ -270,48 +271,77 @@ class Builder {
     return mid;
   }
 
-  void build_node(uint32_t node, uint32_t begin, uint32_t end, int depth) {
-    const NodeBounds nb = bounds_of(begin, end);
+  // Reorders refs[begin, end) so those with left(ref) come first (deterministically),
+  // returning the split point; the bounds of both sides are collected on the way, which
+  // saves the children a pass over their triangles.
+  template <typename Left>
+  uint32_t partition(uint32_t begin, uint32_t end, Left left, NodeBounds& lb, NodeBounds& rb) {
+    Vec3 llo = lb.box.lo, lhi = lb.box.hi, lclo = lb.centroids.lo, lchi = lb.centroids.hi;
+    Vec3 rlo = rb.box.lo, rhi = rb.box.hi, rclo = rb.centroids.lo, rchi = rb.centroids.hi;
+    auto add = [](const PrimRef& r, Vec3& lo, Vec3& hi, Vec3& clo, Vec3& chi) {
+      lo = lo.cwiseMin(r.lo);
+      hi = hi.cwiseMax(r.hi);
+      const Vec3 c = r.centroid();
+      clo = clo.cwiseMin(c);
+      chi = chi.cwiseMax(c);
+    };
+    uint32_t i = begin, j = end;
+    for (;;) {
+      while (i < j && left(refs_[i])) add(refs_[i++], llo, lhi, lclo, lchi);
+      while (i < j && !left(refs_[j - 1])) add(refs_[--j], rlo, rhi, rclo, rchi);
+      if (i == j) break;
+      std::swap(refs_[i], refs_[j - 1]);
+      add(refs_[i++], llo, lhi, lclo, lchi);
+      add(refs_[--j], rlo, rhi, rclo, rchi);
+    }
+    lb = {{llo, lhi}, {lclo, lchi}};
+    rb = {{rlo, rhi}, {rclo, rchi}};
+    return i;
+  }
+
+  // Builds the subtree of refs[begin, end), whose bounds are nb, into nodes_[node].
+  void build_node(uint32_t node, uint32_t begin, uint32_t end, int depth, const NodeBounds& nb) {
     nodes_[node].box = nb.box;
     const uint32_t n = end - begin;
     const uint32_t max_leaf = static_cast<uint32_t>(options_.max_leaf_triangles);
     if (n == 1) return make_leaf(node, begin, end);
 
     uint32_t mid = 0;
-    if (options_.split == BvhSplit::Median || depth >= kMaxSahDepth) {
-      if (n <= max_leaf) return make_leaf(node, begin, end);
-      mid = median_split(begin, end, nb.centroids);
-    } else {
-      Binning g{nb.centroids.lo, Vec3::Zero(), options_.sah_bins};
+    NodeBounds lb, rb;
+    const bool sah = options_.split == BvhSplit::Sah && depth < kMaxSahDepth;
+    if (!sah && n <= max_leaf) return make_leaf(node, begin, end);
+    Split s;
+    Binning g{nb.centroids.lo, Vec3::Zero(), options_.sah_bins};
+    if (sah) {
       const Vec3 ext = nb.centroids.extent();
       for (int k = 0; k < 3; ++k)
         // The factor below 1 keeps the largest centroid inside the last bin.
         g.scale[k] = ext[k] > 0 ? float(g.bins) * (1.0f - 1e-6f) / ext[k] : 0.0f;
       Bins bins(g.bins);
       bin_all(g, begin, end, bins);
-      const Split s = best_sah_split(g, bins, half_area(nb.box));
-      const float leaf_cost = kTriangleCost * float(n);
-      if (n <= max_leaf && !(s.cost < leaf_cost)) return make_leaf(node, begin, end);
-      if (s.axis < 0) {
-        // All centroids coincide: no plane separates them, split by count.
-        mid = median_split(begin, end, nb.centroids);
-      } else {
-        auto it = std::partition(refs_.begin() + begin, refs_.begin() + end, [&](const PrimRef& r) {
-          return g.bin(r.centroid(), s.axis) < s.bin;
-        });
-        mid = static_cast<uint32_t>(it - refs_.begin());
-      }
+      s = best_sah_split(g, bins, half_area(nb.box));
+      if (n <= max_leaf && !(s.cost < kTriangleCost * float(n))) return make_leaf(node, begin, end);
+    }
+    if (s.axis >= 0) {
+      mid = partition(
+          begin, end, [&](const PrimRef& r) { return g.bin(r.centroid(), s.axis) < s.bin; }, lb,
+          rb);
+    } else {
+      // Median split, or SAH found no plane (all centroids coincide): split by count.
+      mid = median_split(begin, end, nb.centroids);
+      lb = bounds_of(begin, mid);
+      rb = bounds_of(mid, end);
     }
 
     const uint32_t left = static_cast<uint32_t>(nodes_.grow_by(2) - nodes_.begin());
     nodes_[node].index = left;
     nodes_[node].count = 0;
     if (n >= kParallelBuildMin) {
-      tbb::parallel_invoke([&] { build_node(left, begin, mid, depth + 1); },
-                           [&] { build_node(left + 1, mid, end, depth + 1); });
+      tbb::parallel_invoke([&] { build_node(left, begin, mid, depth + 1, lb); },
+                           [&] { build_node(left + 1, mid, end, depth + 1, rb); });
     } else {
-      build_node(left, begin, mid, depth + 1);
-      build_node(left + 1, mid, end, depth + 1);
+      build_node(left, begin, mid, depth + 1, lb);
+      build_node(left + 1, mid, end, depth + 1, rb);
     }
   }
 

@@ -1,8 +1,8 @@
 // Bounding volume hierarchy over a mesh's triangles, for ray, segment and
 // nearest-point queries (bone-inside-body checks of the joint stage, paper 3.3.2).
 //
-// Build: top-down over triangle centroids, either binned SAH (default; all three axes,
-// `sah_bins` bins) or median split on the longest centroid axis. Children are built as
+// Build: top-down over triangle centroids, either median split on the longest
+// centroid axis (default) or binned SAH (all three axes, `sah_bins` bins). Children are built as
 // parallel TBB tasks and large nodes bin in parallel; the result does not depend on
 // the thread count (partitioning is deterministic and the nodes are renumbered in
 // depth-first order afterwards). Layout: one flat array of 32-byte nodes, left child
@@ -28,13 +28,16 @@
 namespace bodyskel {
 
 enum class BvhSplit : uint8_t {
-  Sah,     // binned surface area heuristic: the faster trees, a slightly slower build
   Median,  // half the triangles each side, along the longest centroid axis
+  Sah,     // binned surface area heuristic: ~20% cheaper trees, twice the build time
 };
 
 struct BvhOptions {
-  // How interior nodes are split. Default Sah: trees with ~30% fewer node visits.
-  BvhSplit split = BvhSplit::Sah;
+  // How interior nodes are split. Default Median: at 1M triangles it builds in half
+  // the time of SAH (~0.3 s against ~0.7 s on one core) and its queries are only
+  // ~10-15% slower; the joint stage makes a few thousand queries a mesh, so the build
+  // dominates. Sah pays off for query-heavy uses (millions of rays).
+  BvhSplit split = BvhSplit::Median;
   // Leaves hold at most this many triangles (1..16). Default 4: SAH makes smaller
   // leaves where that pays; larger leaves shrink the tree (memory) but test more
   // triangles a query.

@@ -19,9 +19,15 @@ const Mesh& sphere_1m() {
   return mesh;
 }
 
-const TriangleBvh& bvh_1m() {
-  static const TriangleBvh bvh(sphere_1m());
-  return bvh;
+// The 1M-triangle BVH, built once a split kind: range(0) 0 = SAH, 1 = median.
+const TriangleBvh& bvh_1m(const benchmark::State& state) {
+  auto build = [](BvhSplit split) {
+    BvhOptions o;
+    o.split = split;
+    return TriangleBvh(sphere_1m(), o);
+  };
+  static const TriangleBvh sah = build(BvhSplit::Sah), median = build(BvhSplit::Median);
+  return state.range(0) ? median : sah;
 }
 
 std::vector<Vec3> random_points(int n, float radius, uint32_t seed) {
@@ -42,7 +48,7 @@ std::vector<Vec3> near_surface_points(int n, uint32_t seed) {
   return out;
 }
 
-// Arg 0: threads (0 = all); arg 1: 0 = SAH, 1 = median.
+// Arg 0: threads (0 = all); arg 1: 0 = SAH, 1 = median (the default).
 void BM_BvhBuild(benchmark::State& state) {
   const Mesh& mesh = sphere_1m();
   BvhOptions options;
@@ -70,7 +76,7 @@ BENCHMARK(BM_BvhBuild)
 
 // Rays from inside the sphere in random directions, closest hit (one thread).
 void BM_FirstHit(benchmark::State& state) {
-  const TriangleBvh& bvh = bvh_1m();
+  const TriangleBvh& bvh = bvh_1m(state);
   const std::vector<Vec3> origins = random_points(4096, 0.5f, 1),
                           dirs = random_points(4096, 1.0f, 2);
   size_t i = 0, hits = 0;
@@ -81,11 +87,11 @@ void BM_FirstHit(benchmark::State& state) {
   benchmark::DoNotOptimize(hits);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_FirstHit);
+BENCHMARK(BM_FirstHit)->ArgName("median")->Arg(0)->Arg(1);
 
 // Bone-like segments (length ~0.6 of the radius), about half crossing the surface.
 void BM_SegmentCrosses(benchmark::State& state) {
-  const TriangleBvh& bvh = bvh_1m();
+  const TriangleBvh& bvh = bvh_1m(state);
   const std::vector<Vec3> a = random_points(4096, 0.8f, 3), d = random_points(4096, 0.35f, 4);
   size_t i = 0, crossed = 0;
   for (auto _ : state) {
@@ -95,10 +101,10 @@ void BM_SegmentCrosses(benchmark::State& state) {
   benchmark::DoNotOptimize(crossed);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SegmentCrosses);
+BENCHMARK(BM_SegmentCrosses)->ArgName("median")->Arg(0)->Arg(1);
 
 void BM_Nearest(benchmark::State& state) {
-  const TriangleBvh& bvh = bvh_1m();
+  const TriangleBvh& bvh = bvh_1m(state);
   const std::vector<Vec3> p = near_surface_points(4096, 5);
   size_t i = 0;
   float sum = 0;
@@ -106,10 +112,10 @@ void BM_Nearest(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Nearest);
+BENCHMARK(BM_Nearest)->ArgName("median")->Arg(0)->Arg(1);
 
 void BM_Inside(benchmark::State& state) {
-  const TriangleBvh& bvh = bvh_1m();
+  const TriangleBvh& bvh = bvh_1m(state);
   const InsideTest test(sphere_1m(), bvh);
   const std::vector<Vec3> p = random_points(4096, 1.0f, 6);
   size_t i = 0, inside = 0;
@@ -117,17 +123,22 @@ void BM_Inside(benchmark::State& state) {
   benchmark::DoNotOptimize(inside);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Inside);
+BENCHMARK(BM_Inside)->ArgName("median")->Arg(0)->Arg(1);
 
 // inside_many over 64K points, all threads.
 void BM_InsideMany(benchmark::State& state) {
-  const TriangleBvh& bvh = bvh_1m();
+  const TriangleBvh& bvh = bvh_1m(state);
   const InsideTest test(sphere_1m(), bvh);
   const std::vector<Vec3> p = random_points(1 << 16, 1.0f, 7);
   for (auto _ : state) benchmark::DoNotOptimize(test.inside_many(p));
   state.SetItemsProcessed(state.iterations() * p.size());
 }
-BENCHMARK(BM_InsideMany)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_InsideMany)
+    ->ArgName("median")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace bodyskel

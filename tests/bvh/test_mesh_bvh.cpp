@@ -288,9 +288,10 @@ TEST(TriangleBvh, StructureIsValid) {
 TEST(TriangleBvh, SahTreeIsCheaperThanMedian) {
   const Mesh m = shapes::merged(shapes::uv_sphere(Vec3::Zero(), 1.0f, 64, 128),
                                 shapes::torus(3.0f, 0.2f, 256, 16));
-  BvhOptions median;
+  BvhOptions sah, median;
+  sah.split = BvhSplit::Sah;
   median.split = BvhSplit::Median;
-  const double sah_cost = TriangleBvh(m).stats().sah_cost;
+  const double sah_cost = TriangleBvh(m, sah).stats().sah_cost;
   const double median_cost = TriangleBvh(m, median).stats().sah_cost;
   EXPECT_LT(sah_cost, median_cost);
 }
