@@ -337,12 +337,14 @@ class Builder {
       const BodyField rest(shape);  // no arm primitives yet
       for (float g : {wanted_gap, P.min_gap * H}) {
         // For the wanted gap, A may open by at most 15 degrees and Down must keep the
-        // hands below the crotch; the parameters' own gap may go as far as needed.
+        // hands kDownHandDrop below the crotch; the parameters' own gap may go as far as
+        // needed.
         const bool wanted = g == wanted_gap && g > P.min_gap * H;
         const float limit = wanted && P.pose == Pose::A ? std::min(90.0f, P.arm_angle + 15.0f) : 90.0f;
         for (float a = P.arm_angle; a < limit && angle < 0.0f; a += 0.5f) {
           arms = {make_arm(1.0f, a), make_arm(-1.0f, a)};
-          if (wanted && P.pose == Pose::Down && std::max(arms[0].fingertip.y(), arms[1].fingertip.y()) >= crotch_y)
+          if (wanted && P.pose == Pose::Down &&
+              std::max(arms[0].fingertip.y(), arms[1].fingertip.y()) > crotch_y - kDownHandDrop * H)
             break;
           if (arm_clear(rest, arms[0], g) && arm_clear(rest, arms[1], g)) {
             angle = a;

@@ -37,7 +37,7 @@
 //    lattice's covering radius, 0.87 cells, can fall between lattice points and break);
 //  - the wanted gap is max(min_gap * stature, 1.5 cells): coarse meshes get wider-spread
 //    limbs where the body allows, but for it an A-pose opens by at most 15 degrees and a
-//    Down pose keeps its hands below the crotch;
+//    Down pose keeps its hands kDownHandDrop below the crotch;
 //  - fingers are built only when a cell is at most 0.45 of a finger radius (~0.2 % of the
 //    stature, i.e. a few hundred thousand triangles); coarser bodies get mitten hands.
 // Joint positions do not depend on it except through the arm angle and leg spread.
@@ -50,6 +50,11 @@
 #include <array>
 
 namespace bodyskel {
+
+// Pose::Down keeps the fingertips at least this fraction of the stature below the crotch
+// (enough for a horizontal slice between them and the crotch's blend zone to cut both
+// hands and both legs).
+inline constexpr float kDownHandDrop = 0.035f;
 
 struct BodyModel {
   BodyShape shape;

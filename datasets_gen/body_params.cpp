@@ -168,13 +168,13 @@ BodyParams draw(Rng& r, const RandomBodyOptions& o) {
   return p;
 }
 
-// Draws that cannot be built, or Down poses whose clearance lifted the hands above the
-// crotch, are drawn again from the same stream.
+// Draws that cannot be built, or Down poses whose clearance lifted the hands to less than
+// kDownHandDrop below the crotch, are drawn again from the same stream.
 bool acceptable(const BodyParams& p, float mesh_cell) {
   try {
     BodyModel m = build_body_model(p, mesh_cell);
     if (p.pose != Pose::Down) return true;
-    return std::max(m.fingertips[0].y(), m.fingertips[1].y()) < m.crotch_height;
+    return std::max(m.fingertips[0].y(), m.fingertips[1].y()) <= m.crotch_height - kDownHandDrop * p.stature;
   } catch (const InputError&) {
     return false;
   }

@@ -97,7 +97,8 @@ struct RandomBodyOptions {
 
 // A body drawn from `seed`: a child (1 in 5), an adult, or a cartoon (if allowed); the same
 // seed always gives the same parameters. Drawn bodies always build (build_body_model with
-// options.mesh_cell) and, for Pose::Down, have their hands below the crotch.
+// options.mesh_cell) and, for Pose::Down, have their fingertips kDownHandDrop (3.5 % of the
+// stature, body_model.h) or more below the crotch.
 BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options = {});
 
 }  // namespace bodyskel

@@ -53,7 +53,7 @@ TEST(BodyParams, FixedPoseAndDownPoseHandsBelowCrotch) {
     BodyParams p = random_body_params(s, {.pose = Pose::Down, .cartoon = true});
     ASSERT_EQ(p.pose, Pose::Down);
     BodyModel m = build_body_model(p);
-    EXPECT_LT(std::max(m.fingertips[0].y(), m.fingertips[1].y()), m.crotch_height) << s;
+    EXPECT_LE(std::max(m.fingertips[0].y(), m.fingertips[1].y()), m.crotch_height - kDownHandDrop * p.stature) << s;
     EXPECT_EQ(random_body_params(s, {.pose = Pose::T}).pose, Pose::T);
   }
 }

@@ -1,0 +1,167 @@
+#include "datasets_gen/synthetic_body.h"
+
+#include "core/error.h"
+#include "mesh_checks.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <queue>
+
+namespace bodyskel {
+namespace {
+
+SyntheticBody make(uint64_t seed, uint32_t tris, std::optional<Pose> pose = std::nullopt, bool cartoon = false,
+                   Artefacts artefacts = {}) {
+  RandomBodyOptions o;
+  o.pose = pose;
+  o.cartoon = cartoon;
+  GenOptions g;
+  g.target_triangles = tris;
+  g.artefacts = artefacts;
+  g.seed = seed;
+  return generate_body(random_body_params(seed, o), g);
+}
+
+float stature(const SyntheticBody& b) { return b.params["body"]["stature"].get<float>(); }
+
+TEST(SyntheticBody, CleanBodiesAreClosedOutwardGenusZeroManifolds) {
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+    for (uint64_t seed : {1, 2, 3}) {
+      SyntheticBody b = make(seed * 11 + int(pose), 30000, pose, seed == 3);
+      auto r = test::topology(b.mesh);
+      EXPECT_TRUE(r.closed_manifold()) << "seed " << seed << " boundary " << r.boundary_edges << " nonmanifold "
+                                       << r.nonmanifold_edges << " misoriented " << r.misoriented_edges;
+      EXPECT_EQ(r.components, 1u);
+      EXPECT_EQ(r.euler, 2) << "handles in seed " << seed << " pose " << pose_name(pose);
+      EXPECT_GT(r.signed_volume, 0.0);
+      ASSERT_EQ(b.vertex_part.size(), b.mesh.vertex_count());
+      EXPECT_TRUE(std::all_of(b.vertex_part.begin(), b.vertex_part.end(), [](uint8_t p) { return p < kPartCount; }));
+    }
+}
+
+TEST(SyntheticBody, TriangleCountWithinTenPercentOfTheTarget) {
+  for (uint32_t target : {1000u, 3000u, 10000u, 100000u})
+    for (uint64_t seed : {4, 5, 6}) {
+      SyntheticBody b = make(seed, target, std::nullopt, seed == 6);
+      EXPECT_NEAR(double(b.mesh.triangle_count()) / target, 1.0, 0.1) << "target " << target << " seed " << seed;
+    }
+  SyntheticBody big = make(7, 1000000);
+  EXPECT_NEAR(double(big.mesh.triangle_count()) / 1e6, 1.0, 0.1);
+  EXPECT_TRUE(test::topology(big.mesh).closed_manifold());
+}
+
+TEST(SyntheticBody, EveryGroundTruthJointLiesInsideTheSurface) {
+  for (uint64_t seed = 20; seed < 26; ++seed) {
+    SyntheticBody b = make(seed, 100000, std::nullopt, seed % 2 == 0);
+    for (int j = 0; j < kJointCount; ++j)
+      EXPECT_GT(test::winding_number(b.mesh, b.joints.position[j]), 0.5) << joint_name(Joint(j)) << " seed " << seed;
+  }
+}
+
+TEST(SyntheticBody, SameSeedSameBytes) {
+  for (Artefacts a : {Artefacts{}, Artefacts::all()}) {
+    SyntheticBody x = make(31, 20000, std::nullopt, false, a), y = make(31, 20000, std::nullopt, false, a);
+    ASSERT_EQ(x.mesh.vertex_count(), y.mesh.vertex_count());
+    ASSERT_EQ(x.mesh.triangle_count(), y.mesh.triangle_count());
+    EXPECT_TRUE(std::equal(x.mesh.positions.begin(), x.mesh.positions.end(), y.mesh.positions.begin()));
+    EXPECT_TRUE(std::equal(x.mesh.triangles.begin(), x.mesh.triangles.end(), y.mesh.triangles.begin()));
+    EXPECT_EQ(x.vertex_part, y.vertex_part);
+    EXPECT_EQ(x.params, y.params);
+    EXPECT_NE(make(32, 20000, std::nullopt, false, a).params, x.params);
+  }
+}
+
+TEST(SyntheticBody, OutputFrameMovesMeshAndJointsAlike) {
+  const BodyParams p = random_body_params(41);
+  GenOptions g;
+  g.target_triangles = 20000;
+  const SyntheticBody model = generate_body(p, g);  // +y up, yaw 0, metres: the model frame
+  g.frame.up = SignedAxis{Axis::Z, 1};
+  g.frame.yaw = 137.0f;
+  g.frame.units = Units::Mm;
+  g.frame.offset = Vec3(120.0f, -40.0f, 3.0f);
+  const SyntheticBody out = generate_body(p, g);
+  const FrameTransform t = frame_transform(g.frame);
+  ASSERT_EQ(out.mesh.vertex_count(), model.mesh.vertex_count());
+  for (uint32_t v = 0; v < out.mesh.vertex_count(); v += 97)
+    EXPECT_LT((out.mesh.positions[v] - t.point(model.mesh.positions[v])).norm(), 1e-3f);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_LT((out.joints.position[j] - t.point(model.joints.position[j])).norm(), 1e-3f);
+  EXPECT_EQ(out.up, (SignedAxis{Axis::Z, 1}));
+  EXPECT_EQ(out.units, "millimetre");
+  EXPECT_NEAR(out.forward.dot(out.up.vector()), 0.0f, 1e-6f);
+  EXPECT_LT((out.anatomical_left - out.up.vector().cross(out.forward)).norm(), 1e-5f);  // right-handed, not mirrored
+  EXPECT_NEAR(out.forward.x(), std::sin(137.0f * 3.14159265f / 180.0f), 1e-5f);
+  // Left joints are on the anatomical left, toes point forward.
+  EXPECT_GT((out.joints[Joint::LeftHand] - out.joints[Joint::RightHand]).dot(out.anatomical_left), 0.0f);
+  EXPECT_GT((out.joints[Joint::LeftFoot] - out.joints[Joint::LeftAnkle]).dot(out.forward), 0.0f);
+  EXPECT_EQ(out.mesh.meta.declared_up, out.up);
+  EXPECT_DOUBLE_EQ(*out.mesh.meta.unit_meters, 0.001);
+  g.frame.up = SignedAxis{Axis::Y, -1};
+  EXPECT_THROW(generate_body(p, g), InputError);
+}
+
+// What the slicer needs: two legs below the crotch, arms apart from the torso below the
+// armpits, hands below the crotch when hanging.
+TEST(SyntheticBody, HorizontalSlicesSeeLegsArmsAndHandsApart) {
+  for (uint64_t seed = 50; seed < 56; ++seed)
+    for (Pose pose : {Pose::A, Pose::Down, Pose::T}) {
+      RandomBodyOptions o;
+      o.pose = pose;
+      BodyParams p = random_body_params(seed, o);
+      if (seed == 50) p.leg_spread = 0.0f;  // legs nearly together
+      GenOptions g;
+      g.target_triangles = 60000;
+      SyntheticBody b = generate_body(p, g);
+      const float H = stature(b), crotch = b.params["model"]["crotch_height_m"].get<float>();
+      const Vec3 up = Vec3::UnitY();
+      EXPECT_EQ(test::slice_loops(b.mesh, up, crotch - 0.02f * H), pose == Pose::Down ? 4u : 2u)
+          << "below the crotch, seed " << seed << " pose " << pose_name(pose);
+      const float below_armpit = b.joints[Joint::LeftShoulder].y() - 0.15f * H;
+      if (pose != Pose::T && below_armpit > crotch + 0.05f * H) {
+        EXPECT_EQ(test::slice_loops(b.mesh, up, below_armpit), 3u) << "below the armpit, seed " << seed;
+      }
+      if (pose == Pose::T) {
+        EXPECT_EQ(test::slice_loops(b.mesh, up, crotch + 0.1f * H), 1u) << "waist, seed " << seed;
+      }
+    }
+}
+
+// Each part's vertices form one connected region of the surface.
+TEST(SyntheticBody, VertexPartsAreConnectedRegions) {
+  for (uint64_t seed : {60, 61, 62}) {
+    SyntheticBody b = make(seed, 50000);
+    Csr adj = vertex_adjacency(b.mesh);
+    std::vector<uint8_t> seen(b.mesh.vertex_count(), 0);
+    std::array<int, kPartCount> regions{};
+    for (uint32_t s = 0; s < b.mesh.vertex_count(); ++s) {
+      if (seen[s]) continue;
+      ++regions[b.vertex_part[s]];
+      std::queue<uint32_t> q;
+      q.push(s);
+      seen[s] = 1;
+      while (!q.empty()) {
+        uint32_t v = q.front();
+        q.pop();
+        for (uint32_t w : adj.row(v))
+          if (!seen[w] && b.vertex_part[w] == b.vertex_part[v]) {
+            seen[w] = 1;
+            q.push(w);
+          }
+      }
+    }
+    for (int p = 0; p < kPartCount; ++p) EXPECT_EQ(regions[p], 1) << part_name(Part(p)) << " seed " << seed;
+  }
+}
+
+TEST(SyntheticBody, RejectsTargetsOutOfRange) {
+  GenOptions g;
+  g.target_triangles = 10;
+  EXPECT_THROW(generate_body(BodyParams{}, g), InputError);
+  BodyParams bad;
+  bad.girth = 3.0f;
+  EXPECT_THROW(generate_body(bad, GenOptions{}), InputError);
+}
+
+}  // namespace
+}  // namespace bodyskel
