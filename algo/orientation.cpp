@@ -4,6 +4,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -104,6 +106,21 @@ Vec3 section_centre(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& 
   return length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
 }
 
+// Pieces of the bands at both ends of axis `a` (3 % of the extent each).
+std::pair<int, int> end_pieces(const Mesh& mesh, const Aabb& box, int a) {
+  const float lo = box.lo[a], hi = box.hi[a], band = 0.03f * (hi - lo);
+  std::vector<uint8_t> low(mesh.positions.size()), high(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    low[v] = mesh.positions[v][a] <= lo + band;
+    high[v] = mesh.positions[v][a] >= hi - band;
+  }
+  return {band_pieces(mesh, low), band_pieces(mesh, high)};
+}
+
+bool two_feet_at_one_end(std::pair<int, int> ends) {
+  return ends.first != ends.second && (ends.first == 2 || ends.second == 2);
+}
+
 SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const OrientationOptions& opt,
                      std::string& source) {
   const Aabb box = bounds(mesh);
@@ -111,25 +128,28 @@ SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const Orien
   std::array<int, 3> order = {0, 1, 2};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] > ext[b]; });
   int up = order[0];
-  // Arm span is about the stature, so a T-pose can be as wide as tall: then the up axis is
-  // the one across which the body is not mirror-symmetric.
+  std::pair<int, int> ends = end_pieces(mesh, box, up);
+  // Arm span is about the stature, so a T-pose can be as wide as tall. Then the up axis
+  // is the one with two feet at one end and a head at the other (the arm span has a hand
+  // at each end); failing that, the one across which the body is not mirror-symmetric.
   if (ext[order[0]] < 1.15f * ext[order[1]]) {
-    auto axis = [](int i) { return Vec3(Vec3::Unit(i)); };
-    double sym0 = mirror_symmetry(pts, {axis(order[0]), axis(order[1]), axis(order[2])}, opt.symmetry_grid);
-    double sym1 = mirror_symmetry(pts, {axis(order[1]), axis(order[0]), axis(order[2])}, opt.symmetry_grid);
-    up = sym0 > sym1 ? order[1] : order[0];
+    const std::pair<int, int> other = end_pieces(mesh, box, order[1]);
+    if (two_feet_at_one_end(other) && !two_feet_at_one_end(ends)) {
+      up = order[1];
+      ends = other;
+    } else if (two_feet_at_one_end(ends) == two_feet_at_one_end(other)) {
+      auto axis = [](int i) { return Vec3(Vec3::Unit(i)); };
+      const double sym0 = mirror_symmetry(pts, {axis(order[0]), axis(order[1]), axis(order[2])}, opt.symmetry_grid);
+      const double sym1 = mirror_symmetry(pts, {axis(order[1]), axis(order[0]), axis(order[2])}, opt.symmetry_grid);
+      if (sym0 > sym1) {
+        up = order[1];
+        ends = other;
+      }
+    }
   }
   // Sign: two feet at the bottom, one head at the top.
-  const float lo = box.lo[up], hi = box.hi[up], band = 0.03f * (hi - lo);
-  std::vector<uint8_t> low(mesh.positions.size()), high(mesh.positions.size());
-  for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    low[v] = mesh.positions[v][up] <= lo + band;
-    high[v] = mesh.positions[v][up] >= hi - band;
-  }
-  const int low_pieces = band_pieces(mesh, low), high_pieces = band_pieces(mesh, high);
   source = "geometry";
-  if (low_pieces != high_pieces && (low_pieces == 2 || high_pieces == 2))
-    return SignedAxis{static_cast<Axis>(up), low_pieces == 2 ? 1 : -1};
+  if (two_feet_at_one_end(ends)) return SignedAxis{static_cast<Axis>(up), ends.first == 2 ? 1 : -1};
   if (mesh.meta.declared_up && static_cast<int>(mesh.meta.declared_up->axis) == up) {
     source = "file";
     return *mesh.meta.declared_up;
@@ -138,24 +158,38 @@ SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const Orien
   double mean = 0;
   for (const Vec3& p : pts) mean += p[up];
   mean /= static_cast<double>(std::max<size_t>(1, pts.size()));
-  return SignedAxis{static_cast<Axis>(up), mean >= 0.5 * (lo + hi) ? 1 : -1};
+  return SignedAxis{static_cast<Axis>(up), mean >= 0.5 * (box.lo[up] + box.hi[up]) ? 1 : -1};
 }
 
-// Normal of the body's mirror plane: the horizontal direction of best mirror symmetry.
+// Normal of the body's mirror plane: the horizontal direction of best mirror symmetry,
+// searched within 40 degrees of the direction of widest spread (shoulders and arms make
+// a body wider than deep; without that bound a body that is nearly front-back symmetric,
+// or asymmetric in its limbs, can pass its frontal plane off as the mirror plane).
 Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
-  Vec3 u = up.unitOrthogonal(), v = up.cross(u);
+  const Vec3 u = up.unitOrthogonal(), v = up.cross(u);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Vec3& p : pts) mean += Eigen::Vector2d(u.dot(p), v.dot(p));
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vec3& p : pts) {
+    const Eigen::Vector2d d = Eigen::Vector2d(u.dot(p), v.dot(p)) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const double widest = std::atan2(eig.eigenvectors()(1, 1), eig.eigenvectors()(0, 1));
   auto score = [&](double angle) {
     Vec3 n = static_cast<float>(std::cos(angle)) * u + static_cast<float>(std::sin(angle)) * v;
     return mirror_symmetry(pts, {n, up.cross(n), up}, cells);
   };
-  constexpr int kCoarse = 60;  // 3 degree steps over half a turn
+  constexpr int kCoarse = 27;  // 3 degree steps over +-40 degrees
   std::vector<double> coarse(kCoarse);
-  tbb::parallel_for(0, kCoarse, [&](int i) { coarse[i] = score(M_PI * i / kCoarse); });
-  int best = static_cast<int>(std::max_element(coarse.begin(), coarse.end()) - coarse.begin());
-  double best_angle = M_PI * best / kCoarse, best_score = coarse[best];
+  auto coarse_angle = [&](int i) { return widest + (i - kCoarse / 2) * (M_PI / 60.0); };
+  tbb::parallel_for(0, kCoarse, [&](int i) { coarse[i] = score(coarse_angle(i)); });
+  const int best = static_cast<int>(std::max_element(coarse.begin(), coarse.end()) - coarse.begin());
+  double best_angle = coarse_angle(best), best_score = coarse[best];
   for (int k = -5; k <= 5; ++k) {  // refine to half a degree
-    double a = M_PI * best / kCoarse + k * (M_PI / 360.0);
-    double s = score(a);
+    const double a = coarse_angle(best) + k * (M_PI / 360.0);
+    const double s = score(a);
     if (s > best_score) best_score = s, best_angle = a;
   }
   return static_cast<float>(std::cos(best_angle)) * u + static_cast<float>(std::sin(best_angle)) * v;
@@ -201,7 +235,14 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   frame.rotation.row(0) = -frame.left.transpose();
   frame.rotation.row(1) = frame.forward.transpose();
   frame.rotation.row(2) = up.transpose();
-  frame.floor = lo;
+  // Origin: mirror plane (median lateral coordinate), median depth, floor.
+  std::vector<float> lateral(pts.size()), depth(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) lateral[i] = frame.left.dot(pts[i]), depth[i] = frame.forward.dot(pts[i]);
+  auto median = [](std::vector<float>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  frame.origin = median(lateral) * frame.left + median(depth) * frame.forward + lo * up;
   return frame;
 }
 

@@ -30,21 +30,21 @@ struct OrientationOptions {
 };
 
 struct BodyFrame {
-  // Rows: anatomical right, forward, up, as unit vectors in input coordinates. So
-  // canonical = rotation * input and input = rotation.transpose() * canonical.
+  // canonical = rotation * (input - origin); input = rotation^T * canonical + origin.
+  // Rows of rotation: anatomical right, forward, up, as unit vectors in input coordinates.
+  // origin puts the body's mirror plane at x = 0, the median of its depth at y = 0 and its
+  // lowest point at z = 0, so canonical heights are heights above the floor.
   Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();
+  Vec3 origin = Vec3::Zero();
   SignedAxis up;          // the input axis closest to up
   Vec3 forward;           // input coordinates, unit
   Vec3 left;              // anatomical left, input coordinates, unit (= up x forward)
   float stature = 0.0f;   // extent along up, input units
-  float floor = 0.0f;     // lowest canonical z
   std::string up_source;       // "override", "geometry", "file"
   std::string forward_source;  // "override", "feet"
 
-  Vec3 to_canonical(const Vec3& p) const { return rotation * p; }
-  Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c; }
-  // Height above the floor as a fraction of stature.
-  float relative_height(const Vec3& canonical) const { return (canonical.z() - floor) / stature; }
+  Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }
+  Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c + origin; }
 };
 
 // Finds the body frame; `engine` cuts the two cross-sections (feet, shins) that tell

@@ -43,7 +43,7 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   JointOptions joint_opt = opt.joints;
   if (opt.hip_height) {
     const float f = opt.hip_height->fraction ? opt.hip_height->value
-                                             : (opt.hip_height->value - r.frame.floor) / r.frame.stature;
+                                             : opt.hip_height->value / r.frame.stature;
     seg_opt.hip_height = joint_opt.hip_height = f;
   }
   r.segmentation = segment_body(canonical, r.frame.stature, engine, seg_opt);

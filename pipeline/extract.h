@@ -17,7 +17,8 @@
 
 namespace bodyskel {
 
-// A height given by the user: in the input's units, or as a fraction of the stature.
+// A height above the body's lowest point given by the user: in the input's units, or as a
+// fraction of the stature.
 struct HeightAssist {
   float value = 0;
   bool fraction = false;  // value is a fraction of stature above the floor

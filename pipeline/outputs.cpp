@@ -81,8 +81,7 @@ void write_debug(const std::string& dir, const Mesh& mesh, const ExtractResult& 
     planes.push_back({{"height", p.height}, {"loops", p.loops}, {"regions", p.regions}, {"areas", p.region_areas}});
   auto method = [](ArmMethod m) { return m == ArmMethod::Vertical ? "horizontal slices" : "lateral slices"; };
   write_json(dir + "/slice_profile.json",
-             {{"frame", "canonical: +x anatomical right, +y forward, +z up; heights in input units"},
-              {"floor", r.frame.floor},
+             {{"frame", "canonical: +x anatomical right, +y forward, +z up, z = 0 at the lowest point; input units"},
               {"stature", r.frame.stature},
               {"crotch_height", s.crotch_z},
               {"crotch_source", s.crotch_source},

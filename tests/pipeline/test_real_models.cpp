@@ -100,13 +100,12 @@ TEST_F(RealModels, ArmsHoldNoLegVertices) {
   for (const auto& [name, r] : *results_) {
     const Segmentation& s = r.segmentation;
     const Mesh& mesh = meshes_->at(name);
-    const float up_floor = r.frame.floor;
     // On these models the hands hang no lower than 40 % of stature, so an arm vertex
     // below 30 % would be a leg vertex taken by an arm.
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
       const Part p = static_cast<Part>(s.vertex_part[v]);
       if (p != Part::LeftArm && p != Part::RightArm) continue;
-      const float h = (r.frame.to_canonical(mesh.positions[v]).z() - up_floor) / r.frame.stature;
+      const float h = r.frame.to_canonical(mesh.positions[v]).z() / r.frame.stature;
       ASSERT_GT(h, 0.3f) << name << " vertex " << v;
     }
   }
