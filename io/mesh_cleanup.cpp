@@ -51,7 +51,12 @@ struct Cell {
 // cells (not the number of points) so that it stays as cache-resident as it can.
 class CellTable {
  public:
-  CellTable() : slots_(1024) {}
+  // Starts at about half a slot per point: room for meshes without duplicates to grow
+  // into with one rehash, and enough for STL-like inputs (6 copies a vertex) as is.
+  explicit CellTable(size_t points) : slots_(std::bit_ceil(std::max<size_t>(1024, points / 2))) {}
+
+  // Hint that `c` will be looked up soon: the probes are cache misses otherwise.
+  void prefetch(const Cell& c) const { __builtin_prefetch(&slots_[hash(c)]); }
 
   uint32_t head(const Cell& c) const {
     for (size_t i = hash(c);; i = (i + 1) & mask()) {
@@ -101,19 +106,25 @@ class CellTable {
 
 }  // namespace
 
-std::vector<uint32_t> weld_map(std::span<const Vec3> points, double distance) {
+namespace {
+
+std::vector<uint32_t> weld_map_in_box(std::span<const Vec3> points, double distance, const Aabb& box) {
   const size_t n = points.size();
   std::vector<uint32_t> map(n);
   if (n == 0) return map;
-  const Aabb box = parallel_bounds(points);
   const double diag = diagonal(box);
   // Cells 16x the weld distance: a vertex is within `distance` of a cell border on some
   // axis only ~1/8 of the time per axis, so it usually probes a single cell. The floor
   // keeps cell indices within int32 whatever the tolerance.
   double cell = std::max(16.0 * distance, diag * std::ldexp(1.0, -30));
   if (!(cell > 0.0) || !std::isfinite(cell)) cell = 1.0;
+  const double inv_cell = 1.0 / cell;
   const Eigen::Vector3d lo = box.lo.cast<double>();
-  auto cell_of = [&](double v, int axis) { return static_cast<int32_t>(std::floor((v - lo[axis]) / cell)); };
+  // A neighbour cell is probed when the vertex is within `distance` of the shared face,
+  // judged on the fractional cell coordinate with a margin far above its rounding error
+  // (cell coordinates stay below 2^31, so that error is below 2^-21): probing a cell
+  // too many is harmless, missing one is not.
+  const double near = distance * inv_cell + 1e-3;
 
   // Per vertex, in parallel: its cell, and which neighbour cells lie within `distance`
   // (bit 2a: below on axis a, bit 2a+1: above).
@@ -124,10 +135,11 @@ std::vector<uint32_t> weld_map(std::span<const Vec3> points, double distance) {
       int32_t c[3];
       uint8_t bits = 0;
       for (int a = 0; a < 3; ++a) {
-        const double v = points[i][a];
-        c[a] = cell_of(v, a);
-        if (cell_of(v - distance, a) < c[a]) bits |= uint8_t(1u << (2 * a));
-        if (cell_of(v + distance, a) > c[a]) bits |= uint8_t(2u << (2 * a));
+        const double t = (double(points[i][a]) - lo[a]) * inv_cell;
+        const double f = std::floor(t);
+        c[a] = static_cast<int32_t>(f);
+        if (distance > 0.0 && t - f < near) bits |= uint8_t(1u << (2 * a));
+        if (distance > 0.0 && t - f > 1.0 - near) bits |= uint8_t(2u << (2 * a));
       }
       home[i] = {c[0], c[1], c[2]};
       reach[i] = bits;
@@ -135,10 +147,12 @@ std::vector<uint32_t> weld_map(std::span<const Vec3> points, double distance) {
   });
 
   // Sequential: whether vertex i is kept depends on every earlier decision.
-  CellTable table;
+  CellTable table(n);
   std::vector<uint32_t> next(n, kNone);
   const double d2 = distance * distance;
+  constexpr size_t kAhead = 16;
   for (size_t i = 0; i < n; ++i) {
+    if (i + kAhead < n) table.prefetch(home[i + kAhead]);
     const Vec3& p = points[i];
     const Cell h = home[i];
     uint32_t best = kNone;
@@ -168,6 +182,12 @@ std::vector<uint32_t> weld_map(std::span<const Vec3> points, double distance) {
     map[i] = best == kNone ? static_cast<uint32_t>(i) : best;
   }
   return map;
+}
+
+}  // namespace
+
+std::vector<uint32_t> weld_map(std::span<const Vec3> points, double distance) {
+  return weld_map_in_box(points, distance, parallel_bounds(points));
 }
 
 std::vector<uint32_t> weld_map_reference(std::span<const Vec3> points, double distance) {
@@ -227,7 +247,7 @@ CleanupReport weld_and_clean(Mesh& m, const LoadOptions& opt) {
   report.weld_distance = opt.weld ? opt.weld_tolerance * diagonal(box) : 0.0;
   std::vector<uint32_t> rep;
   if (opt.weld) {
-    rep = weld_map(m.positions, report.weld_distance);
+    rep = weld_map_in_box(m.positions, report.weld_distance, box);
   } else {
     rep.resize(n);
     std::iota(rep.begin(), rep.end(), 0u);
