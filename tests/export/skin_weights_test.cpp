@@ -192,6 +192,26 @@ TEST(SkinWeights, WithoutPartsEveryBoneCompetes) {
   EXPECT_GT(same, 0.85 * body.mesh.vertex_count());
 }
 
+TEST(SkinWeights, DegenerateSkeletonStillGivesNormalisedWeights) {
+  // All joints at one point (every bone has zero length): no crash, no NaN.
+  const CapsuleBody& body = small_body();
+  RigInput rig = rig_input(body);
+  for (Vec3& p : rig.joints.position) p = Vec3(0, 1, 0);
+  const SkinWeights w = compute_skin_weights(rig);
+  for (uint32_t v = 0; v < body.mesh.vertex_count(); ++v) {
+    float sum = 0;
+    for (float x : w.weight[v]) {
+      ASSERT_TRUE(std::isfinite(x));
+      sum += x;
+    }
+    ASSERT_NEAR(sum, 1.0f, 1e-6f);
+  }
+  Mesh empty;
+  rig.mesh = &empty;
+  rig.vertex_part = {};
+  EXPECT_TRUE(compute_skin_weights(rig).joint.empty());
+}
+
 TEST(SkinWeights, RejectsMismatchedParts) {
   const CapsuleBody& body = small_body();
   RigInput rig = rig_input(body);
