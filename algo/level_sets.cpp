@@ -72,7 +72,7 @@ class TbbLevelSets final : public LevelSetEngine {
     out.segments.resize(out.level_offsets.back());
     if (out.segments.empty()) return out;
     each_chunk([&](uint32_t c, uint32_t* row) {
-      lk::bs_write_chunk(&kq, c, row, cut.get(), out.level_offsets.data(), out.segments.data());
+      lk::bs_write_chunk(&kq, c, nullptr, row, cut.get(), out.level_offsets.data(), out.segments.data());
     });
     return out;
   }

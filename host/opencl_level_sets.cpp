@@ -126,6 +126,7 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
           wrap(ctx, CL_MEM_WRITE_ONLY, out.segments.data(), out.segments.size());
       cl::Kernel write = context_->make_kernel("level_sets_write");
       arg = set_query_args(write, plan, positions, indices, field_arg, subset_arg);
+      write.setArg(arg++, ranges);
       write.setArg(arg++, table);
       write.setArg(arg++, cut);
       write.setArg(arg++, offsets);

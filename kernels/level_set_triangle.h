@@ -21,7 +21,7 @@
 //
 // Work is split into chunks of consecutive query items (triangles, or subset entries).
 // Three passes, no atomics (OpenCL runs a vectorised per-item range kernel ahead of the
-// count pass; the twin computes the same ranges inside it): count (each chunk builds its
+// count pass; the twin finds the ranges inside it): count (each chunk builds its
 // per-level histogram row and lists its cut items), scan (each level scans its column over chunks, giving each
 // chunk's first slot inside the level), write (each chunk writes the segments of its
 // listed items; within a level, chunks and items are in ascending order, so the output
@@ -117,9 +117,8 @@ BS_INLINE float bs_scalar(const bs_query* q, bs_uint v) {
   return (p[0] * q->dx + p[1] * q->dy) + p[2] * q->dz;
 }
 
-// Loads item `item` and finds the levels cutting it. A triangle with a non-finite
-// scalar (+inf marks vertices outside an isoline domain) is cut by none.
-BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
+// Loads item `item`'s corners and scalars; no levels yet (lo > hi).
+BS_INLINE bs_tri bs_load_corners(const bs_query* q, bs_uint item) {
   bs_tri t;
   t.triangle = q->subset ? q->subset[item] : item;
   BS_GLOBAL const bs_uint* idx = q->indices + 3 * (size_t)t.triangle;
@@ -129,14 +128,21 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   t.s[0] = bs_scalar(q, t.v[0]);
   t.s[1] = bs_scalar(q, t.v[1]);
   t.s[2] = bs_scalar(q, t.v[2]);
-  float lo_s = t.s[0] < t.s[1] ? t.s[0] : t.s[1];
-  lo_s = t.s[2] < lo_s ? t.s[2] : lo_s;
-  float hi_s = t.s[0] > t.s[1] ? t.s[0] : t.s[1];
-  hi_s = t.s[2] > hi_s ? t.s[2] : hi_s;
   t.lo = 0;
   t.hi = -1;
+  return t;
+}
+
+// Finds the levels cutting t. A triangle with a non-finite scalar (+inf marks vertices
+// outside an isoline domain) is cut by none.
+BS_INLINE void bs_find_levels(const bs_query* q, bs_tri* tri) {
+  const float s0 = tri->s[0], s1 = tri->s[1], s2 = tri->s[2];
+  float lo_s = s0 < s1 ? s0 : s1;
+  lo_s = s2 < lo_s ? s2 : lo_s;
+  float hi_s = s0 > s1 ? s0 : s1;
+  hi_s = s2 > hi_s ? s2 : hi_s;
   // Written so that NaN fails too.
-  if (!(lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX) || q->levels == 0) return t;
+  if (!(lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX) || q->levels == 0) return;
   const bs_int n = (bs_int)q->levels;
   // lo = the first k with v_k > lo_s. The estimate is clamped before the float-to-int
   // conversion; the loops make it exact (they rarely iterate: only where rounding puts
@@ -146,16 +152,22 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   bs_int lo = (bs_int)e_lo;
   while (lo > 0 && bs_level_value(q, lo - 1) > lo_s) --lo;
   while (lo < n && bs_level_value(q, lo) <= lo_s) ++lo;
-  t.lo = lo;
+  tri->lo = lo;
   // Most triangles lie between two levels: then v_lo > hi_s and there is nothing to cut.
-  if (lo == n || bs_level_value(q, lo) > hi_s) return t;
+  if (lo == n || bs_level_value(q, lo) > hi_s) return;
   // hi = the last k with v_k <= hi_s; at least lo.
   float e_hi = (hi_s - q->first) * q->inv_step;
   e_hi = e_hi < (float)lo ? (float)lo : (e_hi > (float)(n - 1) ? (float)(n - 1) : e_hi);
   bs_int hi = (bs_int)e_hi;
   while (hi + 1 < n && bs_level_value(q, hi + 1) <= hi_s) ++hi;
   while (bs_level_value(q, hi) > hi_s) --hi;
-  t.hi = hi;
+  tri->hi = hi;
+}
+
+// bs_load_corners and bs_find_levels.
+BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
+  bs_tri t = bs_load_corners(q, item);
+  bs_find_levels(q, &t);
   return t;
 }
 
@@ -261,15 +273,17 @@ BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
 // row[levels] = how many of its items are cut, listed ascending in cut[first item of
 // the chunk ...]. The row (stride entries) and that part of `cut` belong to this chunk
 // alone. `ranges` holds bs_item_range per item (computed by a vectorised kernel), or is
-// null: then they are computed here. The row is built as a difference array, then
-// prefix-summed; unsigned wrap-around in the differences is harmless.
+// null: then every item takes the loop form, bs_load_triangle, which scalar code runs
+// faster than the branch-free form; both give the exact range. The row is built as a
+// difference array, then prefix-summed; unsigned wrap-around in the differences is
+// harmless.
 BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL const bs_uint* ranges,
                               BS_GLOBAL bs_uint* row, BS_GLOBAL bs_uint* cut) {
   for (bs_uint k = 0; k < q->stride; ++k) row[k] = 0;
   const bs_uint begin = c * q->chunk, end = bs_chunk_end(q, c);
   bs_uint listed = 0;
   for (bs_uint item = begin; item < end; ++item) {
-    const bs_uint r = ranges ? ranges[item] : bs_item_range(q, item);
+    const bs_uint r = ranges ? ranges[item] : BS_RANGE_EXACT;
     if (r == 0) continue;
     bs_int lo = (bs_int)(r >> 8), count = (bs_int)(r & 255u);
     if (count == (bs_int)BS_RANGE_EXACT) {
@@ -304,15 +318,24 @@ BS_INLINE bs_uint bs_scan_level(bs_uint k, bs_uint chunks, bs_uint stride,
 }
 
 // Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2, `cut`
-// as pass 1 left it; level_offsets[k] is where level k starts in `out`.
-BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* cursor,
-                              BS_GLOBAL const bs_uint* cut,
+// and `ranges` (may be null) as pass 1 had them; level_offsets[k] is where level k
+// starts in `out`.
+BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL const bs_uint* ranges,
+                              BS_GLOBAL bs_uint* cursor, BS_GLOBAL const bs_uint* cut,
                               BS_GLOBAL const bs_uint* level_offsets,
                               BS_GLOBAL bs_segment* out) {
   for (bs_uint k = 0; k < q->levels; ++k) cursor[k] += level_offsets[k];
   const bs_uint begin = c * q->chunk, listed = cursor[q->levels];
   for (bs_uint j = 0; j < listed; ++j) {
-    const bs_tri t = bs_load_triangle(q, cut[begin + j]);
+    const bs_uint item = cut[begin + j];
+    bs_tri t = bs_load_corners(q, item);
+    const bs_uint r = ranges ? ranges[item] : BS_RANGE_EXACT;
+    if ((r & 255u) == BS_RANGE_EXACT) {
+      bs_find_levels(q, &t);
+    } else {
+      t.lo = (bs_int)(r >> 8);
+      t.hi = t.lo + (bs_int)(r & 255u) - 1;
+    }
     for (bs_int k = t.lo; k <= t.hi; ++k) {
       const bs_uint slot = cursor[k];
       cursor[k] = slot + 1;

@@ -53,11 +53,11 @@ __kernel void level_sets_scan(uint chunks, uint levels, __global uint *table,
   if (k < levels) totals[k] = bs_scan_level(k, chunks, levels + 1, table);
 }
 
-__kernel void level_sets_write(BS_QUERY_PARAMS, __global uint *table,
-                               __global const uint *cut,
+__kernel void level_sets_write(BS_QUERY_PARAMS, __global const uint *ranges,
+                               __global uint *table, __global const uint *cut,
                                __global const uint *level_offsets,
                                __global bs_segment *out) {
   BS_MAKE_QUERY(q);
   const uint c = (uint)get_global_id(0);
-  bs_write_chunk(&q, c, table + (size_t)c * q.stride, cut, level_offsets, out);
+  bs_write_chunk(&q, c, ranges, table + (size_t)c * q.stride, cut, level_offsets, out);
 }
