@@ -2,6 +2,7 @@
 
 #include "algo/inside_test.h"
 #include "algo/mesh_bvh.h"
+#include "algo/specks.h"
 
 #include <chrono>
 
@@ -23,6 +24,20 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Vertex indices of the body without its specks back to the input's; specks get no part.
+void to_input_vertices(ExtractResult& r, const BodyPieces& pieces, uint32_t input_vertices) {
+  Segmentation& s = r.segmentation;
+  std::vector<uint8_t> part(input_vertices, kNoPart);
+  for (uint32_t v = 0; v < pieces.input_vertex.size(); ++v) part[pieces.input_vertex[v]] = s.vertex_part[v];
+  s.vertex_part = std::move(part);
+  for (int side = 0; side < 2; ++side) {
+    s.hand_tip[side] = pieces.input_vertex[s.hand_tip[side]];
+    s.foot_tip[side] = pieces.input_vertex[s.foot_tip[side]];
+  }
+  s.head_top = pieces.input_vertex[s.head_top];
+  for (PartSkeleton& p : r.skeleton.parts) p.source = pieces.input_vertex[p.source];
+}
+
 }  // namespace
 
 std::vector<std::vector<Vec3>> ExtractResult::skeleton_polylines() const {
@@ -35,8 +50,13 @@ std::vector<std::vector<Vec3>> ExtractResult::skeleton_polylines() const {
 ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, const ExtractOptions& opt) {
   ExtractResult r;
   StageClock clock(r.timings);
-  r.frame = find_body_frame(mesh, engine, opt.orientation);
-  const Mesh canonical = canonical_copy(mesh, r.frame);
+  const BodyPieces pieces = drop_specks(mesh);
+  const Mesh& body = pieces.dropped_pieces ? pieces.mesh : mesh;
+  if (pieces.dropped_pieces)
+    r.warnings.push_back(std::to_string(pieces.dropped_pieces) + " small floating piece(s) (" +
+                         std::to_string(pieces.dropped_vertices) + " vertices) ignored as specks");
+  r.frame = find_body_frame(body, engine, opt.orientation);
+  const Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");
 
   SegmentationOptions seg_opt = opt.segmentation;
@@ -65,7 +85,8 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   r.bones_outside = joints.bones_outside;
   clock.lap("joints");
 
-  r.warnings = r.segmentation.warnings;
+  if (pieces.dropped_pieces) to_input_vertices(r, pieces, mesh.vertex_count());
+  r.warnings.insert(r.warnings.end(), r.segmentation.warnings.begin(), r.segmentation.warnings.end());
   r.warnings.insert(r.warnings.end(), joints.warnings.begin(), joints.warnings.end());
   return r;
 }
