@@ -117,6 +117,23 @@ BS_INLINE float bs_scalar(const bs_query* q, bs_uint v) {
   return (p[0] * q->dx + p[1] * q->dy) + p[2] * q->dz;
 }
 
+// Smallest and largest of a triangle's three scalars.
+typedef struct {
+  float lo, hi;
+} bs_span;
+
+BS_INLINE bs_span bs_scalar_span(const bs_tri* t) {
+  bs_span r;
+  r.lo = t->s[0] < t->s[1] ? t->s[0] : t->s[1];
+  r.lo = t->s[2] < r.lo ? t->s[2] : r.lo;
+  r.hi = t->s[0] > t->s[1] ? t->s[0] : t->s[1];
+  r.hi = t->s[2] > r.hi ? t->s[2] : r.hi;
+  return r;
+}
+
+// Written so that NaN fails too.
+BS_INLINE int bs_span_finite(bs_span r) { return r.lo >= -BS_FLT_MAX && r.hi <= BS_FLT_MAX; }
+
 // Loads item `item`'s corners and scalars; no levels yet (lo > hi).
 BS_INLINE bs_tri bs_load_corners(const bs_query* q, bs_uint item) {
   bs_tri t;
@@ -136,13 +153,9 @@ BS_INLINE bs_tri bs_load_corners(const bs_query* q, bs_uint item) {
 // Finds the levels cutting t. A triangle with a non-finite scalar (+inf marks vertices
 // outside an isoline domain) is cut by none.
 BS_INLINE void bs_find_levels(const bs_query* q, bs_tri* tri) {
-  const float s0 = tri->s[0], s1 = tri->s[1], s2 = tri->s[2];
-  float lo_s = s0 < s1 ? s0 : s1;
-  lo_s = s2 < lo_s ? s2 : lo_s;
-  float hi_s = s0 > s1 ? s0 : s1;
-  hi_s = s2 > hi_s ? s2 : hi_s;
-  // Written so that NaN fails too.
-  if (!(lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX) || q->levels == 0) return;
+  const bs_span span = bs_scalar_span(tri);
+  if (!bs_span_finite(span) || q->levels == 0) return;
+  const float lo_s = span.lo, hi_s = span.hi;
   const bs_int n = (bs_int)q->levels;
   // lo = the first k with v_k > lo_s. The estimate is clamped before the float-to-int
   // conversion; the loops make it exact (they rarely iterate: only where rounding puts
@@ -184,18 +197,13 @@ BS_INLINE float bs_level_valuef(const bs_query* q, float k) { return q->first + 
 // one correction step each way from the estimates, then a check that both bounds are
 // exact. Level indices are integer-valued floats here (exact below 2^24).
 BS_INLINE bs_uint bs_item_range(const bs_query* q, bs_uint item) {
-  const bs_uint tri = q->subset ? q->subset[item] : item;
-  BS_GLOBAL const bs_uint* idx = q->indices + 3 * (size_t)tri;
-  const float s0 = bs_scalar(q, idx[0]), s1 = bs_scalar(q, idx[1]), s2 = bs_scalar(q, idx[2]);
-  float lo_s = s0 < s1 ? s0 : s1;
-  lo_s = s2 < lo_s ? s2 : lo_s;
-  float hi_s = s0 > s1 ? s0 : s1;
-  hi_s = s2 > hi_s ? s2 : hi_s;
-  // Written so that NaN fails too; non-finite scalars are replaced to keep the
-  // arithmetic below defined, and the triangle reported as not cut.
-  const int finite = lo_s >= -BS_FLT_MAX && hi_s <= BS_FLT_MAX;
-  lo_s = finite ? lo_s : 0.0f;
-  hi_s = finite ? hi_s : 0.0f;
+  const bs_tri t = bs_load_corners(q, item);
+  const bs_span span = bs_scalar_span(&t);
+  // Non-finite scalars are replaced to keep the arithmetic below defined; the triangle
+  // is reported as not cut.
+  const int finite = bs_span_finite(span);
+  const float lo_s = finite ? span.lo : 0.0f;
+  const float hi_s = finite ? span.hi : 0.0f;
   const float n = (float)q->levels;
   // lo: the first k with v_k > lo_s; hi: the last k with v_k <= hi_s.
   float lo = (lo_s - q->first) * q->inv_step + 1.0f;
