@@ -105,6 +105,13 @@ TEST(WeldAndClean, OptionsTurnStepsOff) {
   EXPECT_EQ(b.triangle_count(), 6u);
 }
 
+TEST(WeldAndClean, RejectsANegativeTolerance) {
+  Mesh m = test::pyramid();
+  LoadOptions bad;
+  bad.weld_tolerance = -1e-7;
+  EXPECT_THROW(weld_and_clean(m, bad), std::invalid_argument);
+}
+
 TEST(WeldAndClean, NonFiniteCoordinateIsAnInputError) {
   for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     Mesh m = test::pyramid();
