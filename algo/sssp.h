@@ -42,7 +42,8 @@ struct EdgeGraph {
 // Vertex ids stay the mesh's; dropped vertices have empty rows. Each row is sorted by
 // target, without duplicates (an edge shared by several triangles, or repeated by
 // duplicate faces, appears once) and without self-loops (degenerate triangles).
-// Weight = Euclidean length. Parallel (TBB). Throws Error on a keep mask of the wrong
+// Weight = Euclidean length. Rows come from core's vertex_adjacency(); the checks,
+// filtering and lengths run in parallel (TBB). Throws Error on a keep mask of the wrong
 // size or a triangle index out of range.
 EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep = {});
 
@@ -50,11 +51,13 @@ struct DeltaSteppingOptions {
   // Bucket width, in the graph's weight units. 0 = automatic: delta_factor * mean edge
   // weight. Any positive value gives the exact result; only the speed depends on it.
   // A tiny delta degrades to one vertex per bucket (Dijkstra without a heap, plus a
-  // parallel-loop launch per bucket); a huge one to parallel Bellman-Ford (re-relaxing).
+  // round of bucket bookkeeping per vertex); a huge one to parallel Bellman-Ford
+  // (vertices relaxed many times).
   float delta = 0.0f;
-  // Used when delta == 0. Default 3: measured on a jittered triangulated grid of 1M
-  // vertices (bench/bench_sssp.cpp, 2 threads), factors 2 to 4 were within a few percent
-  // of each other and fastest; 1 launches too many small phases, >= 6 re-relaxes too much.
+  // Used when delta == 0. Default 3, from bench/bench_sssp.cpp (jittered triangulated
+  // grid, 1M vertices, one source): factor 1 is ~2x slower (many small rounds); 2 to 8
+  // are within ~10% of each other, time rising slowly above 4 on one thread as more
+  // vertices are relaxed more than once; 3 sits in the flat optimum on 1 and 2 threads.
   float delta_factor = 3.0f;
 };
 
