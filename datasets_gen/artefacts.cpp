@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -120,43 +121,35 @@ uint32_t nearest_vertex(const Mesh& m, const Vec3& p) {
   return best;
 }
 
-// Two Newton steps along the numeric gradient onto f = 0.
-Vec3 project_to_surface(const BodyField& f, Vec3 p, float h) {
-  for (int it = 0; it < 2; ++it) {
-    Vec3 g;
-    for (int a = 0; a < 3; ++a) {
-      Vec3 d = Vec3::Zero();
-      d[a] = h;
-      g[a] = (f.value(p + d) - f.value(p - d)) / (2.0f * h);
-    }
-    float g2 = g.squaredNorm();
-    if (!(g2 > 1e-12f)) break;
-    p -= f.value(p) / g2 * g;
-  }
-  return p;
-}
-
 // ---- uneven density -------------------------------------------------------------------
 // Splits every edge marked, and each triangle by its number of marked edges (1:2, 1:3,
-// 1:4), keeping the winding; midpoints are projected onto the surface.
-size_t refine(Mesh& m, std::vector<uint8_t>& parts, const BodyField& f, const std::vector<bool>& tri_marked, float h) {
-  std::unordered_map<uint64_t, uint32_t> mid;
+// 1:4), keeping the winding. Midpoints stay on the flat triangles: at marching-cubes
+// densities they are within cell^2 / (8 * radius of curvature) of the surface (~0.02 mm at
+// a million triangles), far below any noise.
+size_t refine(Mesh& m, std::vector<uint8_t>& parts, const BodyField& f, const std::vector<bool>& tri_marked) {
+  // Marked edges, sorted: the midpoint of marked edge i is vertex first_new + i.
+  std::vector<uint64_t> edges;
+  std::vector<uint8_t> touched(m.vertex_count(), 0);
   for (size_t t = 0; t < m.triangles.size(); ++t)
     if (tri_marked[t])
-      for (int k = 0; k < 3; ++k) mid.emplace(edge_key(m.triangles[t][k], m.triangles[t][(k + 1) % 3]), UINT32_MAX);
-  // New vertices in order of first appearance in the triangle list (deterministic).
-  const uint32_t first_new = m.vertex_count();
-  for (const Tri& t : m.triangles)
-    for (int k = 0; k < 3; ++k) {
-      auto it = mid.find(edge_key(t[k], t[(k + 1) % 3]));
-      if (it != mid.end() && it->second == UINT32_MAX) {
-        it->second = m.vertex_count();
-        m.positions.push_back(0.5f * (m.positions[t[k]] + m.positions[t[(k + 1) % 3]]));
+      for (int k = 0; k < 3; ++k) {
+        edges.push_back(edge_key(m.triangles[t][k], m.triangles[t][(k + 1) % 3]));
+        touched[m.triangles[t][k]] = 1;
       }
-    }
-  tbb::parallel_for(first_new, m.vertex_count(), [&](uint32_t v) { m.positions[v] = project_to_surface(f, m.positions[v], h); });
+  tbb::parallel_sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const uint32_t first_new = m.vertex_count();
+  m.positions.resize(first_new + edges.size());
+  tbb::parallel_for(size_t(0), edges.size(), [&](size_t i) {
+    m.positions[first_new + i] = 0.5f * (m.positions[edges[i] >> 32] + m.positions[edges[i] & 0xffffffffu]);
+  });
   std::vector<uint8_t> new_parts = f.dominant_parts(std::span<const Vec3>(m.positions).subspan(first_new));
   parts.insert(parts.end(), new_parts.begin(), new_parts.end());
+  auto midpoint = [&](uint32_t a, uint32_t b) {
+    if (!touched[a] || !touched[b]) return UINT32_MAX;
+    auto it = std::lower_bound(edges.begin(), edges.end(), edge_key(a, b));
+    return it != edges.end() && *it == edge_key(a, b) ? uint32_t(first_new + (it - edges.begin())) : UINT32_MAX;
+  };
 
   std::vector<Tri> out;
   out.reserve(m.triangles.size() * 2);
@@ -164,8 +157,7 @@ size_t refine(Mesh& m, std::vector<uint8_t>& parts, const BodyField& f, const st
     std::array<uint32_t, 3> e;  // midpoint of edge k (t[k], t[k+1]) or UINT32_MAX
     int marked = 0;
     for (int k = 0; k < 3; ++k) {
-      auto it = mid.find(edge_key(t[k], t[(k + 1) % 3]));
-      e[k] = it == mid.end() ? UINT32_MAX : it->second;
+      e[k] = midpoint(t[k], t[(k + 1) % 3]);
       marked += e[k] != UINT32_MAX;
     }
     if (marked == 0) {
@@ -204,7 +196,7 @@ nlohmann::json add_uneven_density(Rng& r, Mesh& m, std::vector<uint8_t>& parts, 
   size_t added = 0;
   for (int ball = 0; ball < 2; ++ball) {
     const Vec3 centre = m.positions[r.below(m.vertex_count())];
-    const float radius = r.uniform(0.08f, 0.2f) * H;
+    const float radius = r.uniform(0.04f, 0.1f) * H;
     for (float level_radius : {radius, 0.5f * radius}) {
       std::vector<bool> marked(m.triangles.size());
       for (size_t t = 0; t < m.triangles.size(); ++t) {
@@ -212,7 +204,7 @@ nlohmann::json add_uneven_density(Rng& r, Mesh& m, std::vector<uint8_t>& parts, 
         Vec3 c = (m.positions[tr[0]] + m.positions[tr[1]] + m.positions[tr[2]]) / 3.0f;
         marked[t] = (c - centre).norm() < level_radius;
       }
-      added += refine(m, parts, f, marked, 1e-4f * H);
+      added += refine(m, parts, f, marked);
     }
     rec.push_back({{"radius", radius / H}});
   }

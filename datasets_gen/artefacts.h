@@ -1,10 +1,10 @@
 // Scan artefacts added to a clean synthetic body, each optional and seeded.
 //
 // What each one does (model frame, H = stature; every random choice from the seed):
-//  uneven_density  red-green refinement inside two random balls (radius 0.08-0.2 H, then a
+//  uneven_density  red-green refinement inside two random balls (radius 4-10 % of H, then a
 //                  second level in the inner half): triangles there are split 1:4, their
-//                  neighbours 1:2 or 1:3 (no T-junctions), new vertices projected onto the
-//                  implicit surface. Adds triangles.
+//                  neighbours 1:2 or 1:3 (no T-junctions); the surface stays closed.
+//                  Adds triangles (tens of percent).
 //  noise           every vertex moved along its normal by a normal deviate, sigma 0.04 % -
 //                  0.12 % of H (0.7-2 mm at 1.75 m).
 //  holes           some of: top of the head, each sole, each armpit, the crotch (at least

@@ -101,7 +101,7 @@ namespace {
 
 enum class Kind { Child, Adult, Cartoon };
 
-BodyParams draw(Rng& r, const RandomBodyOptions& o) {
+BodyParams draw(Rng& r, const RandomBodyOptions& o, Pose pose) {
   BodyParams p;
   const float c = r.unit();
   const Kind kind = o.cartoon && c < 0.25f ? Kind::Cartoon : c > 0.8f ? Kind::Child : Kind::Adult;
@@ -147,7 +147,7 @@ BodyParams draw(Rng& r, const RandomBodyOptions& o) {
   p.foot = kind == Kind::Cartoon ? r.uniform(0.1f, 0.18f) : r.uniform(0.14f, 0.16f);
   p.limb_thickness = kind == Kind::Cartoon ? r.uniform(0.8f, 1.35f) : r.uniform(0.85f, 1.15f);
 
-  p.pose = o.pose ? *o.pose : std::array<Pose, 3>{Pose::T, Pose::A, Pose::Down}[r.below(3)];
+  p.pose = pose;
   p.arm_angle = p.pose == Pose::T ? 90.0f : p.pose == Pose::A ? r.uniform(25.0f, 65.0f) : r.uniform(4.0f, 12.0f);
 
   const float q = o.trait_probability;
@@ -184,13 +184,15 @@ bool acceptable(const BodyParams& p, float mesh_cell) {
 
 BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options) {
   Rng r(sub_seed(seed, 0x626f6479));
+  // The pose is drawn once, so redraws (Down is the hardest to accept) keep the mix even.
+  const Pose pose = options.pose ? *options.pose : std::array<Pose, 3>{Pose::T, Pose::A, Pose::Down}[r.below(3)];
   for (int attempt = 0; attempt < 64; ++attempt) {
-    BodyParams p = draw(r, options);
+    BodyParams p = draw(r, options, pose);
     if (acceptable(p, options.mesh_cell)) return p;
   }
   // Not reached in practice (tests draw thousands); a default adult always builds.
   BodyParams p;
-  if (options.pose) p.pose = *options.pose;
+  p.pose = pose;
   p.arm_angle = p.pose == Pose::T ? 90.0f : p.pose == Pose::A ? 45.0f : 8.0f;
   return p;
 }

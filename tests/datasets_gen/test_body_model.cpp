@@ -50,12 +50,23 @@ TEST(BodyParams, DrawsSpanChildrenToTallAdultsAndCartoons) {
 
 TEST(BodyParams, FixedPoseAndDownPoseHandsBelowCrotch) {
   for (uint64_t s = 0; s < 40; ++s) {
-    BodyParams p = random_body_params(s, {.pose = Pose::Down, .cartoon = true});
+    RandomBodyOptions o;
+    o.pose = Pose::Down;
+    o.cartoon = true;
+    BodyParams p = random_body_params(s, o);
     ASSERT_EQ(p.pose, Pose::Down);
     BodyModel m = build_body_model(p);
     EXPECT_LE(std::max(m.fingertips[0].y(), m.fingertips[1].y()), m.crotch_height - kDownHandDrop * p.stature) << s;
-    EXPECT_EQ(random_body_params(s, {.pose = Pose::T}).pose, Pose::T);
+    RandomBodyOptions t;
+    t.pose = Pose::T;
+    EXPECT_EQ(random_body_params(s, t).pose, Pose::T);
   }
+  // The default adult (random_body_params' last resort) meets the Down promise too.
+  BodyParams d;
+  d.pose = Pose::Down;
+  d.arm_angle = 8.0f;
+  BodyModel m = build_body_model(d);
+  EXPECT_LE(std::max(m.fingertips[0].y(), m.fingertips[1].y()), m.crotch_height - kDownHandDrop * d.stature);
 }
 
 TEST(BodyParams, ValidationNamesTheField) {
