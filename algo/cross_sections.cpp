@@ -217,6 +217,39 @@ std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const Plan
   return planes;
 }
 
+namespace {
+
+// A region of plane k-1 that no region of plane k overlaps, but whose centre lies in the
+// box of one of them, was swallowed by it (its loops ran into a hole the gap closing could
+// not bridge, so the polygons do not overlap): its component joins that region's. Without
+// this a T-pose arm with a hole at the armpit would never join the trunk.
+void absorb_swallowed(const std::vector<PlaneSection>& planes, size_t k, Sweep& sweep) {
+  const PlaneSection& below = planes[k - 1];
+  const PlaneSection& plane = planes[k];
+  for (size_t i = 0; i < below.regions.size(); ++i) {
+    const uint32_t c = sweep.region_component[k - 1][i];
+    if (c == UINT32_MAX) continue;
+    const uint32_t alive = sweep.owner(c, static_cast<uint32_t>(k));
+    bool continues = false;
+    for (uint32_t comp : sweep.region_component[k])
+      continues = continues || (comp != UINT32_MAX && sweep.owner(comp, static_cast<uint32_t>(k)) == alive);
+    if (continues) continue;
+    const Vec2& q = below.regions[i].centroid;
+    for (size_t j = 0; j < plane.regions.size(); ++j) {
+      const uint32_t into = sweep.region_component[k][j];
+      const Region& r = plane.regions[j];
+      if (into == UINT32_MAX || q.x() < r.lo.x() || q.x() > r.hi.x() || q.y() < r.lo.y() || q.y() > r.hi.y()) continue;
+      const uint32_t target = sweep.owner(into, static_cast<uint32_t>(k));
+      sweep.components[alive].merge_plane = static_cast<uint32_t>(k);
+      sweep.components[alive].merged_into = target;
+      sweep.components[target].volume += sweep.components[alive].volume;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
 uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
   while (components[c].merged_into != UINT32_MAX && components[c].merge_plane <= plane) c = components[c].merged_into;
   return c;
@@ -269,6 +302,7 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
       sweep.components[comp].volume += static_cast<double>(region.area) * spacing;
       sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, region.area);
     }
+    if (k > 0) absorb_swallowed(planes, k, sweep);
   }
   return sweep;
 }

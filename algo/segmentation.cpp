@@ -125,7 +125,7 @@ struct LateralBoundary {
 // joined by a part of the body born well after it (not a finger) is the shoulder
 // boundary.
 std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSetEngine& engine, int side, float stature,
-                                      const SegmentationOptions& opt) {
+                                                const SegmentationOptions& opt) {
   const Vec3 dir = side == kRight ? Vec3(-Vec3::UnitX()) : Vec3(Vec3::UnitX());
   const SweepRun run = sweep_along(mesh, engine, dir, opt.lateral_planes, stature, opt.sections);
   const auto& comps = run.sweep.components;
@@ -135,30 +135,51 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     if (comps[c].birth_plane < comps[hand].birth_plane) hand = c;
   const float arm_span = opt.min_arm_length * stature / run.spacing.step;
   const float e2z = PlaneBasis::for_direction(dir).e2.z();
+  // Area of the hand's family of regions on plane k (owner at plane k is `family`).
+  auto family_area = [&](uint32_t k, uint32_t family) {
+    float area = 0;
+    for (size_t j = 0; j < run.planes[k].regions.size(); ++j) {
+      const uint32_t rc = run.sweep.region_component[k][j];
+      if (rc != kNone && run.sweep.owner(rc, k) == family) area += run.planes[k].regions[j].area;
+    }
+    return area;
+  };
+  // The arm ends at the plane where a part of the body born well after the hand (not a
+  // finger) joins it, or where its cross-section jumps to several times the largest it had
+  // (the trunk's side reached without a merge event), or where it stops.
+  float arm_max_area = 0;
   for (uint32_t k = comps[hand].birth_plane + 1; k < run.spacing.count; ++k) {
     const uint32_t family = run.sweep.owner(hand, k), before = run.sweep.owner(hand, k - 1);
-    for (uint32_t c = 0; c < comps.size(); ++c) {
-      if (comps[c].birth_plane >= k || run.sweep.owner(c, k) != family || run.sweep.owner(c, k - 1) == before)
-        continue;
-      if (static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span) {
-        LateralBoundary b;
-        const float value = run.spacing.value(k);
-        b.x = side == kRight ? -value : value;
-        // The arm's regions on the plane before (in-plane axes (y, z) for x slices).
-        b.z_lo = std::numeric_limits<float>::infinity();
-        b.z_hi = -b.z_lo;
-        const PlaneSection& prev = run.planes[k - 1];
-        for (size_t j = 0; j < prev.regions.size(); ++j) {
-          const uint32_t rc = run.sweep.region_component[k - 1][j];
-          if (rc == kNone || run.sweep.owner(rc, k - 1) != before) continue;
-          // e2 is +z or -z depending on the sweep's direction.
-          const float a = prev.regions[j].lo.y() * e2z, c = prev.regions[j].hi.y() * e2z;
-          b.z_lo = std::min({b.z_lo, a, c}), b.z_hi = std::max({b.z_hi, a, c});
-        }
-        if (b.z_lo > b.z_hi) return std::nullopt;
-        return b;
-      }
+    const bool past_hand = static_cast<float>(k - comps[hand].birth_plane) >= arm_span;
+    bool joined = false;
+    for (uint32_t c = 0; c < comps.size() && !joined; ++c)
+      joined = comps[c].birth_plane < k && run.sweep.owner(c, k) == family && run.sweep.owner(c, k - 1) != before &&
+               static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span;
+    const float area = family_area(k, family);
+    const bool jumped = past_hand && arm_max_area > 0 && area > opt.trunk_area_jump * arm_max_area;
+    // An arm whose cross-sections stop past the hand ran into a hole at the armpit too
+    // large to bridge: it ends there.
+    const bool ended = past_hand && area == 0;
+    if (!joined && !jumped && !ended) {
+      arm_max_area = std::max(arm_max_area, area);
+      continue;
     }
+    LateralBoundary b;
+    const float value = run.spacing.value(k);
+    b.x = side == kRight ? -value : value;
+    // The arm's regions on the plane before (in-plane axes (y, z) for x slices).
+    b.z_lo = std::numeric_limits<float>::infinity();
+    b.z_hi = -b.z_lo;
+    const PlaneSection& prev = run.planes[k - 1];
+    for (size_t j = 0; j < prev.regions.size(); ++j) {
+      const uint32_t rc = run.sweep.region_component[k - 1][j];
+      if (rc == kNone || run.sweep.owner(rc, k - 1) != before) continue;
+      // e2 is +z or -z depending on the sweep's direction.
+      const float lo = prev.regions[j].lo.y() * e2z, hi = prev.regions[j].hi.y() * e2z;
+      b.z_lo = std::min({b.z_lo, lo, hi}), b.z_hi = std::max({b.z_hi, lo, hi});
+    }
+    if (b.z_lo > b.z_hi) return std::nullopt;
+    return b;
   }
   return std::nullopt;
 }

@@ -42,6 +42,10 @@ struct SegmentationOptions {
   float min_persistence = 0.03f;
   // An arm reaches at least this far (fraction of stature) from its tip to the armpit.
   float min_arm_length = 0.08f;
+  // In the lateral sweep, the trunk is reached when the arm's cross-section grows past
+  // this many times the largest it had (a lateral slice of the trunk is some twenty times
+  // an arm's).
+  float trunk_area_jump = 4.0f;
   // Lateral (T-pose) arms take the trunk beyond the shoulder boundary down to this
   // fraction of stature below the arm's underside at the boundary.
   float armpit_margin = 0.02f;
