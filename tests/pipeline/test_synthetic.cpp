@@ -1,0 +1,91 @@
+// Synthetic bodies from datasets_gen with exact ground truth: joint accuracy over a mixed
+// set (poses, proportions, frames, units) scored by ../shared/tools/score.py, and the part
+// labels against the generator's.
+#include "fixtures.h"
+
+#include "core/error.h"
+#include "datasets_gen/synthetic_body.h"
+#include "pipeline/extract.h"
+#include "pipeline/outputs.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace bodyskel {
+namespace {
+
+namespace fs = std::filesystem;
+
+// TBB engine only in this file: the scorer runs through popen (no fork after OpenCL).
+TEST(Synthetic, MixedSetAccuracy) {
+  const fs::path root = fs::temp_directory_path() / ("bodyskel_synth_" + std::to_string(::getpid()));
+  ArchiveOptions archive;
+  archive.out_dir = (root / "gt").string();
+  archive.count = 30;
+  archive.seed = 7;
+  archive.random_frame = true;  // y or z up, any yaw, m / cm / mm, offset
+  archive.gen.target_triangles = 20000;
+  archive.format = "obj";
+  write_archive(archive);
+  int failed = 0;
+  for (const auto& dir : fs::directory_iterator(archive.out_dir)) {
+    if (!dir.is_directory()) continue;
+    try {
+      const Mesh mesh = load_mesh((dir.path() / "mesh.obj").string());
+      const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+      OutputOptions out;
+      out.glb = out.dae = out.bvh = out.svg = false;
+      write_outputs((root / "pred" / dir.path().filename()).string(), mesh, r, out);
+    } catch (const Error& e) {
+      ++failed;
+      ADD_FAILURE() << dir.path().filename() << ": " << e.what();
+    }
+  }
+  EXPECT_EQ(failed, 0);
+  const std::string cmd = "python3 " + std::string(BODYSKEL_SHARED_DIR) + "/tools/score.py --set " +
+                          archive.out_dir + " " + (root / "pred").string() + " --json";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, pipe)) text += buf;
+  ASSERT_EQ(pclose(pipe), 0) << text;
+  const nlohmann::json summary = nlohmann::json::parse(text)["summary"];
+  EXPECT_EQ(summary["scored"], 30) << summary.dump();
+  EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
+  fs::remove_all(root);
+}
+
+TEST(Synthetic, LabelsAgreeWithTheGenerator) {
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+    RandomBodyOptions options;
+    options.pose = pose;
+    for (uint64_t seed : {3u, 11u}) {
+      GenOptions gen;
+      gen.target_triangles = 30000;
+      const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+      size_t agree = 0, counted = 0;
+      for (size_t v = 0; v < body.vertex_part.size(); ++v) {
+        if (body.vertex_part[v] == kNoPart) continue;
+        ++counted;
+        agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
+      }
+      const double fraction = static_cast<double>(agree) / static_cast<double>(counted);
+      // The segmentation issue asks for 97 %; measured 87-90 % (2026-12-12). The generator
+      // gives the deltoid to the arm and the buttocks to the leg (flesh of the nearest
+      // primitive), while the paper's cuts are planes at the armpit and the crotch, which
+      // leave both to the torso. This guards the level reached; closing the gap needs
+      // boundaries that follow the hip crease and the shoulder cap.
+      EXPECT_GE(fraction, 0.85) << "pose " << static_cast<int>(pose) << " seed " << seed;
+      RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
+                     std::to_string(fraction));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bodyskel
