@@ -67,7 +67,7 @@ struct BodyModel {
   std::array<Vec3, 2> armpits{};     // [left, right] a point in each armpit hollow
   std::array<Vec3, 2> soles{};       // [left, right] under the middle of each foot, on its sole
   std::array<Vec3, 2> fingertips{};  // [left, right] end of the hand
-  float waist_height = 0.0f;         // narrowest torso height between chest and pelvis
+  float waist_height = 0.0f;         // centre height of the waist (the narrow torso slab)
   float leg_gap = 0.0f;              // clearances kept (metres), see above
   float arm_gap = 0.0f;              // (0 in T-pose: not checked)
   bool fingers = false;              // fingers built (BodyParams::fingers and fine enough)

@@ -44,7 +44,8 @@
 namespace bodyskel {
 
 struct GenOptions {
-  // Triangles of the clean body, 1,000 .. 100,000,000 (met within 4 %, 10 % at worst).
+  // Triangles of the clean body, 1,000 .. 100,000,000: aimed at within 4 % (the closest of
+  // the meshings is kept; the tests hold it to 10 %).
   uint32_t target_triangles = 100000;
   Artefacts artefacts;
   OutputFrame frame;
@@ -93,7 +94,7 @@ struct ArchiveOptions {
   // Each of gen.artefacts is applied to a body with this probability (1: to all).
   float artefact_probability = 1.0f;
   // Per body, a random frame: up +y or +z, any yaw, units m / cm / mm, an offset of up to
-  // a body height; replaces gen.frame.
+  // 2 m on each axis; replaces gen.frame.
   bool random_frame = false;
   std::string format = "obj";     // ply, obj, stl, dae
   std::string prefix = "body_";   // body folders: prefix + zero-padded index
