@@ -126,8 +126,8 @@ const BodyCase* body_case(benchmark::State& state) {
   return slot.get();
 }
 
-// Peak resident memory since reset_peak_rss(), in bytes (Linux: VmHWM after writing 5 to
-// clear_refs); falls back to the whole process's peak.
+// Peak resident memory since reset_peak_rss() (Linux: VmHWM after writing 5 to
+// clear_refs; where that is refused, the process's peak so far), in KiB.
 void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 double status_kib(const char* field) {
   std::ifstream f("/proc/self/status");
@@ -162,7 +162,6 @@ void BM_EndToEnd(benchmark::State& state, Backend backend) {
   const LevelSetEngine& e = engine(backend);
   std::map<std::string, double> sums;
   double wall = 0;
-  const double rss_before = status_kib("VmRSS:");
   reset_peak_rss();
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -180,9 +179,9 @@ void BM_EndToEnd(benchmark::State& state, Backend backend) {
     for (const StageTiming& t : r.timings) sums[t.stage] += t.seconds;
   }
   add_stage_counters(state, sums);
-  const double peak = status_kib("VmHWM:");
-  state.counters["peak_rss_MiB"] = peak / 1024;
-  state.counters["rss_growth_MiB"] = (peak - rss_before) / 1024;
+  // An upper bound of what the file needs: the process also holds other benchmarks' inputs
+  // (scripts/bench.sh measures a `bodyskel extract` process on its own).
+  state.counters["peak_rss_MiB"] = status_kib("VmHWM:") / 1024;
   // Wall time per iteration over load time per iteration: the "at most 3 x load" target.
   state.counters["x_load"] = sums["load"] > 0 ? wall / sums["load"] : 0;
   state.counters["triangles"] = double(load_mesh(path).triangle_count());

@@ -27,6 +27,11 @@ struct BatchArgs {
   bool no_glb = false, no_dae = false, no_bvh = false, no_svg = false, debug = false, quiet = false;
 };
 
+// "FAILED <message>", with the input named once (InputError messages start with it).
+std::string failure_text(const BatchItemResult& r) {
+  return "FAILED " + (r.error.rfind(r.input, 0) == 0 ? r.error : r.input + ": " + r.error);
+}
+
 std::string clock_text(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
   return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
@@ -39,14 +44,14 @@ class ProgressPrinter {
 
   void operator()(const BatchProgress& p) {
     if (quiet_) {
-      if (p.item && p.item->status == BatchStatus::Failed) fmt::print(stderr, "FAILED {}: {}\n", p.item->input, p.item->error);
+      if (p.item && p.item->status == BatchStatus::Failed) fmt::print(stderr, "{}\n", failure_text(*p.item));
       return;
     }
     if (!tty_) {
       if (!p.item) return;
       const BatchItemResult& r = *p.item;
       if (r.status == BatchStatus::Failed)
-        fmt::print(stderr, "[{}/{}] FAILED {}: {}\n", p.done, p.total, r.input, r.error);
+        fmt::print(stderr, "[{}/{}] {}\n", p.done, p.total, failure_text(r));
       else if (r.status == BatchStatus::Skipped)
         fmt::print(stderr, "[{}/{}] skipped {} (complete from an earlier run)\n", p.done, p.total, r.input);
       else
@@ -55,7 +60,7 @@ class ProgressPrinter {
     }
     // Failures are worth keeping on screen: print them above the bar.
     if (p.item && p.item->status == BatchStatus::Failed)
-      fmt::print(stderr, "\r\033[KFAILED {}: {}\n", p.item->input, p.item->error);
+      fmt::print(stderr, "\r\033[K{}\n", failure_text(*p.item));
     constexpr int kWidth = 30;
     const int filled = p.total ? static_cast<int>(kWidth * p.done / p.total) : kWidth;
     fmt::print(stderr, "\r\033[K[{}{}] {}/{}  failed {}  {:.2f} scans/s  ETA {}", std::string(filled, '#'),

@@ -60,11 +60,13 @@ struct BatchOptions {
   // Estimated peak memory of the files processed at once, in bytes; 0 = half the
   // physical memory. Default 0.
   uint64_t memory_budget = 0;
-  // Estimated peak memory of processing a file, per byte of the file: the peak of
-  // `bodyskel extract` on a binary PLY (the densest common format, ~19 bytes a triangle)
-  // measured at 1M triangles (bench/bench_pipeline.cpp, BM_EndToEnd) is about 14 times the
-  // file size; 24 leaves room for the skin-weight solve and for denser inputs. Default 24.
-  double memory_per_file_byte = 24.0;
+  // Estimated peak memory of processing a file, per byte of the file. Binary PLY and GLB
+  // are the densest formats (~19 bytes a triangle; OBJ and STL take 2-3 times more bytes
+  // for the same mesh, so they are overestimated). Measured: the peak of `bodyskel
+  // extract` with every output on generated bodies in binary PLY grows from 281 MiB at
+  // 1M triangles (19 MB) to 868 MiB at 5M (95 MB), 8 bytes per file byte; 12 leaves
+  // room for denser meshes. Default 12.
+  double memory_per_file_byte = 12.0;
   // Slowest items kept in BatchSummary::slowest. Default 5.
   unsigned slowest_kept = 5;
 };

@@ -63,9 +63,9 @@ def main(path):
     sizes = sorted({s for row in sized.values() for s in row})
     lines = []
     cpu = f'{ctx.get("num_cpus", "?")} x {ctx.get("mhz_per_cpu", "?")} MHz'
-    lines.append(f'Measured {ctx.get("date", "?")} on {ctx.get("host_name", "?")} ({cpu}), '
-                 f'{ctx.get("library_build_type", "?")} Google Benchmark, median of '
-                 f'{runs and "the repetitions" or "?"}; `scripts/bench.sh`.')
+    reps = ctx.get("repetitions_of_targets")
+    lines.append(f'Measured {ctx.get("date", "?")} on {ctx.get("host_name", "?")} ({cpu}) by `scripts/bench.sh`; '
+                 + (f"median of {reps} runs for the targets' benchmarks, one run for the others." if reps else "") )
     lines.append("")
 
     # Targets.
@@ -98,10 +98,10 @@ def main(path):
     if proc:
         v, s = verdict(proc["peak_rss_mib"], 400, "MiB", "{:.0f}")
         lines.append(f"| peak memory at 1M (`bodyskel extract` process) | 400 MiB | {v} | {s} |")
-    growth = get("BM_EndToEnd/opencl", 1000, "rss_growth_MiB")
-    if growth is not None:
-        v, s = verdict(growth, 400, "MiB", "{:.0f}")
-        lines.append(f"| peak memory at 1M (growth inside the bench process) | 400 MiB | {v} | {s} |")
+    else:
+        bound = get("BM_EndToEnd/opencl", 1000, "peak_rss_MiB")
+        v, s = verdict(bound, 400, "MiB", "{:.0f}")
+        lines.append(f"| peak memory at 1M (bench process, an upper bound) | 400 MiB | {v} | {s} |")
     for row in sorted(sized):
         if row.endswith("/opencl") and row[:-7] + "/tbb" in sized:
             for size in sizes:
