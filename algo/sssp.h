@@ -55,9 +55,9 @@ struct DeltaSteppingOptions {
   // (vertices relaxed many times).
   float delta = 0.0f;
   // Used when delta == 0. Default 3, from bench/bench_sssp.cpp (jittered triangulated
-  // grid, 1M vertices, one source): factor 1 is ~2x slower (many small rounds); 2 to 8
-  // are within ~10% of each other, time rising slowly above 4 on one thread as more
-  // vertices are relaxed more than once; 3 sits in the flat optimum on 1 and 2 threads.
+  // grid, 1M vertices, one source, 2 threads): factor 1: 102 ms (many small rounds),
+  // 2: 46.5, 3: 46.2, 4: 46.7, 6: 49.5, 8: 52.0 (more vertices relaxed more than once);
+  // on 1 thread 2 to 8 are all ~100 ms and factor 1 ~200. Dijkstra: 154 ms.
   float delta_factor = 3.0f;
 };
 
