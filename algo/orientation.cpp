@@ -200,6 +200,10 @@ Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& opt) {
   if (mesh.positions.empty() || mesh.triangles.empty())
     throw NotHumanoidError("orientation", "the mesh has no triangles");
+  for (const Vec3& p : mesh.positions)
+    if (!p.allFinite())
+      throw InputError(mesh.meta.source_path.empty() ? "(mesh)" : mesh.meta.source_path,
+                       "a vertex has a NaN or infinite coordinate");
   const std::vector<Vec3> pts = sample_points(mesh);
   BodyFrame frame;
   if (opt.up) {

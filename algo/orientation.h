@@ -48,8 +48,10 @@ struct BodyFrame {
 };
 
 // Finds the body frame; `engine` cuts the two cross-sections (feet, shins) that tell
-// the facing direction. Throws NotHumanoidError("orientation", ...) for a mesh that has
-// no clear up axis (e.g. a sphere or a cube).
+// the facing direction. Any mesh gets a frame (a sphere or a cube too: segmentation is
+// the stage that rejects them). Throws NotHumanoidError("orientation", ...) for a mesh
+// without triangles or flat along its up axis, and InputError for non-finite
+// coordinates (load_mesh rejects those already; this guards direct callers).
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& options = {});
 
 // The mesh with every position moved to canonical coordinates (same triangles, same

@@ -1,5 +1,7 @@
 #include "external_tools.h"
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -51,7 +53,9 @@ CommandResult validate_gltf(const std::string& path) {
 }
 
 std::string scratch_dir(const std::string& name) {
-  const fs::path dir = fs::path(BODYSKEL_BINARY_DIR) / "test_export_out" / name;
+  // Per process: ctest -j runs the tests of this executable side by side, and one test's
+  // remove_all must not wipe another's files.
+  const fs::path dir = fs::path(BODYSKEL_BINARY_DIR) / "test_export_out" / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
