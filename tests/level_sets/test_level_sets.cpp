@@ -41,11 +41,6 @@ const LevelSetEngine* opencl_engine(std::string* why) {
   return engine.get();
 }
 
-#define REQUIRE_OPENCL(var)                                  \
-  std::string var##_why;                                     \
-  const LevelSetEngine* var = opencl_engine(&var##_why);     \
-  if (!var) GTEST_SKIP() << "no OpenCL: " << var##_why
-
 LevelSpacing spacing_over(const Mesh& m, const Vec3& dir, uint32_t count) {
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (const Vec3& p : m.positions) {
