@@ -126,25 +126,38 @@ LevelSets reference_level_sets(const LevelSetQuery& q) {
                        : (p.x() * q.direction.x() + p.y() * q.direction.y()) +
                              p.z() * q.direction.z();
   }
-  std::vector<std::vector<LevelSegment>> per_level(q.spacing.count);
+  // Per item, the levels [first, last) cutting it: v_k does not decrease with k, so
+  // the levels with lo < v_k <= hi are a range.
+  std::vector<std::pair<uint32_t, uint32_t>> cuts(plan.items, {0, 0});
+  std::vector<uint32_t> totals(q.spacing.count, 0);
+  const auto triangle_of = [&](uint32_t item) {
+    return plan.subset().empty() ? item : plan.subset()[item];
+  };
   for (uint32_t item = 0; item < plan.items; ++item) {
-    const uint32_t t = plan.subset().empty() ? item : plan.subset()[item];
-    const Tri& tri = mesh.triangles[t];
+    const Tri& tri = mesh.triangles[triangle_of(item)];
     const std::array<float, 3> ts = {s[tri[0]], s[tri[1]], s[tri[2]]};
     if (!(std::isfinite(ts[0]) && std::isfinite(ts[1]) && std::isfinite(ts[2]))) continue;
     const float lo = std::min({ts[0], ts[1], ts[2]});
     const float hi = std::max({ts[0], ts[1], ts[2]});
-    // v_k does not decrease with k, so the levels with lo < v_k <= hi are a range.
     const auto levels = std::views::iota(uint32_t(0), q.spacing.count);
-    const uint32_t first = *std::ranges::partition_point(
+    cuts[item].first = *std::ranges::partition_point(
         levels, [&](uint32_t k) { return q.spacing.value(k) <= lo; });
-    const uint32_t last = *std::ranges::partition_point(
+    cuts[item].second = *std::ranges::partition_point(
         levels, [&](uint32_t k) { return q.spacing.value(k) <= hi; });
-    for (uint32_t k = first; k < last; ++k) {
+    for (uint32_t k = cuts[item].first; k < cuts[item].second; ++k) ++totals[k];
+  }
+  LevelSets out;
+  set_level_offsets(q.spacing, totals, out);
+  out.segments.resize(out.level_offsets.back());
+  std::vector<uint32_t> cursor(out.level_offsets.begin(), out.level_offsets.end() - 1);
+  for (uint32_t item = 0; item < plan.items; ++item) {
+    const uint32_t t = triangle_of(item);
+    const Tri& tri = mesh.triangles[t];
+    for (uint32_t k = cuts[item].first; k < cuts[item].second; ++k) {
       const float v = q.spacing.value(k);
       // Corner c is above iff s >= v; winding edge (c, c+1) crosses when exactly one end
       // is above. The segment starts on the crossing edge that goes above -> below.
-      LevelSegment seg;
+      LevelSegment& seg = out.segments[cursor[k]++];
       seg.level = k;
       seg.triangle = t;
       for (int c = 0; c < 3; ++c) {
@@ -162,16 +175,8 @@ LevelSets reference_level_sets(const LevelSetQuery& q) {
           seg.edge_b = edge_key(a, b);
         }
       }
-      per_level[k].push_back(seg);
     }
   }
-  std::vector<uint32_t> totals(q.spacing.count);
-  for (uint32_t k = 0; k < q.spacing.count; ++k)
-    totals[k] = static_cast<uint32_t>(per_level[k].size());
-  LevelSets out;
-  set_level_offsets(q.spacing, totals, out);
-  out.segments.reserve(out.level_offsets.back());
-  for (const auto& level : per_level) out.segments.insert(out.segments.end(), level.begin(), level.end());
   return out;
 }
 
