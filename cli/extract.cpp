@@ -54,6 +54,16 @@ Vec3 parse_direction(const std::string& text) {
 
 void run_extract(const ExtractArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Options first: a usage error must not wait for a mesh to load.
+  ExtractOptions opt;
+  if (!a.up.empty()) {
+    opt.orientation.up = SignedAxis::parse(a.up);
+    if (!opt.orientation.up) throw CLI::ValidationError("--up", "'" + a.up + "' is not an axis (+y, z, -z, ...)");
+  }
+  if (!a.forward.empty()) opt.orientation.forward = parse_direction(a.forward);
+  opt.hip_height = parse_height(a.hip_height);
+  opt.segmentation.planes = a.planes;
+  opt.skeleton.isolines = a.isolines;
   Mesh mesh;
   if (a.input.empty()) {
     // No input: a generated sample body, so a newcomer sees the whole job run.
@@ -66,15 +76,6 @@ void run_extract(const ExtractArgs& a) {
   } else {
     mesh = load_mesh(a.input);
   }
-  ExtractOptions opt;
-  if (!a.up.empty()) {
-    opt.orientation.up = SignedAxis::parse(a.up);
-    if (!opt.orientation.up) throw CLI::ValidationError("--up", "'" + a.up + "' is not an axis (+y, z, -z, ...)");
-  }
-  if (!a.forward.empty()) opt.orientation.forward = parse_direction(a.forward);
-  opt.hip_height = parse_height(a.hip_height);
-  opt.segmentation.planes = a.planes;
-  opt.skeleton.isolines = a.isolines;
   const Backend backend = a.backend == "tbb" ? Backend::Tbb : Backend::OpenCL;
   const std::unique_ptr<LevelSetEngine> engine =
       make_level_set_engine(backend, [&](const std::string& notice) { fmt::print(stderr, "bodyskel: {}\n", notice); });
