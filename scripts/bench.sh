@@ -3,7 +3,8 @@
 # bench/results/<date>.json and prints the markdown tables of bench/README.md.
 #
 #   scripts/bench.sh                              # the suite: under 10 min on 2 cores
-#   scripts/bench.sh --benchmark_filter=EndToEnd  # only these, REPETITIONS times
+#   scripts/bench.sh --benchmark_filter=EndToEnd  # only these, REPETITIONS times, into
+#                                                 # bench/results/<date>-filtered.json
 #
 # The suite runs in two passes, to fit in 10 minutes on two cores: the benchmarks behind
 # the targets (end to end, load only, the OpenCL and TBB level-set kernels) REPETITIONS
@@ -23,11 +24,13 @@ export BODYSKEL_BENCH_CACHE=${BODYSKEL_BENCH_CACHE:-${TMPDIR:-/tmp}/bodyskel-ben
 export POCL_CACHE_DIR=${POCL_CACHE_DIR:-$PWD/$build/pocl-cache}
 mkdir -p "$BODYSKEL_BENCH_CACHE" bench/results
 
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DBODYSKEL_BUILD_TESTS=OFF >/dev/null
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)" --target bodyskel_bench bodyskel
 
 bench="$build/bench/bodyskel_bench"
+load_start=$(cut -d' ' -f1 /proc/loadavg)  # other processes' load skews the timings: recorded
 out=bench/results/$(date +%F).json
+(($#)) && out=bench/results/$(date +%F)-filtered.json  # a partial run keeps the day's full result
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 common=(--benchmark_out_format=json --benchmark_counters_tabular=true)
@@ -41,9 +44,10 @@ else
   "$bench" "${common[@]}" --benchmark_out="$tmp/2.json" --benchmark_filter="-$targets"
 fi
 
-python3 - "$build/bodyskel" "$BODYSKEL_BENCH_CACHE/body_s1_1000000.ply" "$out" "$reps" "$tmp"/*.json <<'PY'
+python3 - "$build/bodyskel" "$BODYSKEL_BENCH_CACHE/body_s1_1000000.ply" "$out" "$reps" "$load_start" "$tmp"/*.json <<'PY'
 import json, os, resource, statistics, subprocess, sys, tempfile, time
-exe, body, out, reps, parts = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5:]
+exe, body, out, reps, load_start = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5])
+parts = sys.argv[6:]
 merged = None
 for p in parts:
     with open(p) as f:
@@ -53,6 +57,7 @@ for p in parts:
     else:
         merged["benchmarks"] += j["benchmarks"]
 merged["context"]["repetitions_of_targets"] = reps
+merged["context"]["load_average_1min"] = {"start": load_start, "end": os.getloadavg()[0]}
 if os.path.exists(body):
     walls = []
     with tempfile.TemporaryDirectory() as tmp:

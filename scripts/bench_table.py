@@ -44,7 +44,9 @@ def split(run_name):
 def fmt_ms(ms):
     if ms is None:
         return "error"
-    return f"{ms / 1000:.2f} s" if ms >= 1000 else f"{ms:.1f} ms"
+    if ms >= 1000:
+        return f"{ms / 1000:.2f} s"
+    return f"{ms:.1f} ms" if ms >= 0.1 else f"{ms * 1000:.1f} us"
 
 
 def size_name(k):
@@ -65,7 +67,11 @@ def main(path):
     cpu = f'{ctx.get("num_cpus", "?")} x {ctx.get("mhz_per_cpu", "?")} MHz'
     reps = ctx.get("repetitions_of_targets")
     lines.append(f'Measured {ctx.get("date", "?")} on {ctx.get("host_name", "?")} ({cpu}) by `scripts/bench.sh`; '
-                 + (f"median of {reps} runs for the targets' benchmarks, one run for the others." if reps else "") )
+                 + (f"median of {reps} runs for the targets' benchmarks, one run for the others." if reps else ""))
+    loadavg = ctx.get("load_average_1min")
+    if loadavg:
+        lines.append(f'Load average (1 min) {loadavg["start"]:.1f} at the start, {loadavg["end"]:.1f} at the end: '
+                     'above 0 means other processes shared the cores.')
     lines.append("")
 
     # Targets.
