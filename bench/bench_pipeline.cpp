@@ -23,7 +23,6 @@
 #include "pipeline/outputs.h"
 
 #include <benchmark/benchmark.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
