@@ -4,14 +4,15 @@
 #include "host/level_set_plan.h"
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 namespace bodyskel {
 
 namespace {
 
-// The buffers of one compute() call. Read-only inputs wrap the caller's memory, which
-// the kernels never write (the const_casts are for the OpenCL signature only).
+// A zero-copy buffer over host memory. Read-only inputs wrap the caller's memory, which
+// the kernels never write (the const_cast is for the OpenCL signature only).
 template <typename T>
 cl::Buffer wrap(const cl::Context& ctx, cl_mem_flags access, const T* data, size_t count) {
   return cl::Buffer(ctx, access | CL_MEM_USE_HOST_PTR, count * sizeof(T),
@@ -78,9 +79,16 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
       subset = wrap(ctx, CL_MEM_READ_ONLY, plan.subset().data(), plan.subset().size());
     const cl::Buffer* field_arg = query.use_field ? &field : nullptr;
     const cl::Buffer* subset_arg = plan.subset().empty() ? nullptr : &subset;
-    cl::Buffer table(ctx, CL_MEM_READ_WRITE, size_t(plan.table_entries()) * sizeof(uint32_t));
-    cl::Buffer cut(ctx, CL_MEM_READ_WRITE, size_t(plan.items) * sizeof(uint32_t));
-    cl::Buffer ranges(ctx, CL_MEM_READ_WRITE, size_t(plan.items) * sizeof(uint32_t));
+    // Scratch for the passes, in host memory as well: the host allocator reuses it from
+    // one call to the next, where fresh device allocations cost page faults every call.
+    // Uninitialised: every entry is written before it is read.
+    const std::unique_ptr<uint32_t[]> scratch(new uint32_t[size_t(plan.table_entries()) + 2 * size_t(plan.items)]);
+    uint32_t* const table_mem = scratch.get();
+    uint32_t* const cut_mem = table_mem + plan.table_entries();
+    uint32_t* const ranges_mem = cut_mem + plan.items;
+    cl::Buffer table = wrap(ctx, CL_MEM_READ_WRITE, table_mem, plan.table_entries());
+    cl::Buffer cut = wrap(ctx, CL_MEM_READ_WRITE, cut_mem, plan.items);
+    cl::Buffer ranges = wrap(ctx, CL_MEM_READ_WRITE, ranges_mem, plan.items);
     std::vector<uint32_t> totals(levels);
     cl::Buffer totals_buf = wrap(ctx, CL_MEM_WRITE_ONLY, totals.data(), totals.size());
 
