@@ -105,14 +105,14 @@ float piece_length(const Polyline& p) {
   return len;
 }
 
-PartSkeleton part_skeleton(const Mesh& mesh, const Segmentation& seg, Part part, uint32_t source,
+PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segmentation& seg, Part part, uint32_t source,
                            const LevelSetEngine& engine, const CurveSkeletonOptions& opt) {
   PartSkeleton out;
   out.part = part;
   out.source = source;
   std::vector<uint8_t> keep(mesh.vertex_count());
   for (uint32_t v = 0; v < keep.size(); ++v) keep[v] = seg.vertex_part[v] == static_cast<uint8_t>(part);
-  const EdgeGraph graph = mesh_edge_graph(mesh, keep);
+  const EdgeGraph graph = mesh_edge_graph(mesh, adjacency, keep);
   DeltaSteppingOptions sssp;
   sssp.delta = opt.delta;
   std::vector<float> dist = part_distances(mesh, graph, keep, source, sssp);
@@ -173,9 +173,10 @@ CurveSkeleton extract_curve_skeleton(const Mesh& mesh, const Segmentation& seg, 
   CurveSkeleton sk;
   const std::array<uint32_t, kPartCount> sources = {seg.head_top, seg.hand_tip[0], seg.hand_tip[1], seg.foot_tip[0],
                                                     seg.foot_tip[1]};
+  const Csr adjacency = vertex_adjacency(mesh);  // once, shared by the five part graphs
   tbb::task_group group;
   for (int p = 0; p < kPartCount; ++p)
-    group.run([&, p] { sk.parts[p] = part_skeleton(mesh, seg, static_cast<Part>(p), sources[p], engine, opt); });
+    group.run([&, p] { sk.parts[p] = part_skeleton(mesh, adjacency, seg, static_cast<Part>(p), sources[p], engine, opt); });
   group.wait();
   for (int p = 0; p < kPartCount; ++p)
     if (sk.parts[p].nodes.size() < 3)

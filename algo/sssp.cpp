@@ -295,9 +295,16 @@ EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep) {
     throw Error("mesh_edge_graph: a triangle index is >= the vertex count (" + std::to_string(n) +
                 "); the mesh is corrupt");
 
+  return mesh_edge_graph(mesh, vertex_adjacency(mesh), keep);
+}
+
+EdgeGraph mesh_edge_graph(const Mesh& mesh, const Csr& adj, std::span<const uint8_t> keep) {
+  const uint32_t n = mesh.vertex_count();
+  if (adj.rows() != n || (!keep.empty() && keep.size() != n))
+    throw Error("mesh_edge_graph: adjacency or keep mask does not match the mesh's " + std::to_string(n) +
+                " vertices");
   // Sorted unique neighbours; what is left is dropping self-loops (degenerate
   // triangles) and edges to dropped vertices, and the lengths.
-  Csr adj = vertex_adjacency(mesh);
   auto kept = [&](uint32_t v, uint32_t u) { return u != v && (keep.empty() || (keep[v] && keep[u])); };
   std::vector<uint32_t> degree(n);
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
@@ -310,7 +317,7 @@ EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep) {
   g.offsets.assign(n + 1, 0);
   std::partial_sum(degree.begin(), degree.end(), g.offsets.begin() + 1);
   if (g.offsets[n] == adj.targets.size()) {
-    g.targets = std::move(adj.targets);  // nothing dropped: rows are already final
+    g.targets = adj.targets;  // nothing dropped: rows are already final
   } else {
     g.targets.resize(g.offsets[n]);
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const tbb::blocked_range<uint32_t>& r) {

@@ -47,6 +47,11 @@ struct EdgeGraph {
 // size or a triangle index out of range.
 EdgeGraph mesh_edge_graph(const Mesh& mesh, std::span<const uint8_t> keep = {});
 
+// The same from the mesh's vertex_adjacency(), computed once by a caller that builds the
+// graphs of several vertex subsets (the five body parts). The triangle index check is the
+// adjacency's: it must come from this mesh.
+EdgeGraph mesh_edge_graph(const Mesh& mesh, const Csr& adjacency, std::span<const uint8_t> keep);
+
 struct DeltaSteppingOptions {
   // Bucket width, in the graph's weight units. 0 = automatic: delta_factor * mean edge
   // weight. Any positive value gives the exact result; only the speed depends on it.

@@ -127,7 +127,9 @@ TEST_F(RealModels, BonesStayInsideTheBody) {
         outside += inside.outside_fraction(a + 0.03f * d, b - 0.03f * d, 12) > 0;
       }
     EXPECT_EQ(outside, r.bones_outside) << name;
-    if (name.rfind("mh_", 0) == 0 || name == "cesiumman") EXPECT_EQ(outside, 0) << name;
+    if (name.rfind("mh_", 0) == 0 || name == "cesiumman") {
+      EXPECT_EQ(outside, 0) << name;
+    }
     if (outside > 0) {
       const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(),
                                       [](const std::string& w) { return w.find("leave the body") != std::string::npos; });
