@@ -62,7 +62,10 @@ struct VerticalReading {
   uint32_t leg[2] = {kNone, kNone};
   uint32_t crotch_plane = kNone;
   uint32_t arm[2] = {kNone, kNone};
-  std::string problem;  // why the legs were not found; empty when they were
+  // Why the legs were not found (empty when they were), and whether a garment hiding the
+  // crotch could explain it: one section at the floor, or legs merging far too low.
+  std::string problem;
+  bool garment_possible = false;
   bool crotch_ok() const { return problem.empty(); }
 };
 
@@ -79,6 +82,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   std::sort(feet.begin(), feet.end(), [&](uint32_t a, uint32_t b) { return comps[a].volume > comps[b].volume; });
   if (feet.size() < 2) {
     r.problem = "the slices show one cross-section at the floor, not two legs";
+    r.garment_possible = true;
     return r;
   }
   // A third support as large as a leg: not a biped.
@@ -100,6 +104,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
                 " % of the stature, outside the plausible " +
                 std::to_string(static_cast<int>(std::lround(100 * opt.min_crotch))) + "-" +
                 std::to_string(static_cast<int>(std::lround(100 * opt.max_crotch))) + " %";
+    r.garment_possible = true;
     return r;
   }
   // Arms: long-lived components that join the trunk above the crotch; per side the one
@@ -278,8 +283,7 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
     seg.crotch_z = floor + (*opt.hip_height - 0.05f) * stature;
     seg.crotch_source = "hip height";
     seg.warnings.push_back(reading.problem + ": legs split below the given hip height");
-  } else if (reading.problem.find("merge at") != std::string::npos ||
-             reading.problem.find("one cross-section") != std::string::npos) {
+  } else if (reading.garment_possible) {
     // A skirt or coat may hide the crotch; a sphere or box has no arms either, which
     // the arm search below catches.
     seg.crotch_z = floor + opt.proportional_crotch * stature;
