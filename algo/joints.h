@@ -1,16 +1,21 @@
 // Joint placement (paper 3.3): 21 named joints from the curve skeleton and the
 // segmentation, then the embedding refinement that keeps every bone inside the body.
 //
-//  - end joints: head_top = the torso's end point; hand and foot from the limb chains;
-//  - from the segmentation: shoulder = upper end of the arm chain, hip (upper leg) =
-//    upper end of the leg chain, pelvis between the hips, chest on the torso chain at
-//    the shoulders' height (paper 3.3.1 (1)-(2));
-//  - from the cross-section profile: wrist, ankle and neck where the isoline perimeter
-//    has its sharpest narrowing in the window where anatomy puts them (3.3.1 (3));
-//  - elbow and knee from proportions (eq. 6, published segment ratios), moved to the
-//    chain's bend when the limb is bent (3.3.1 (4));
-//  - refinement (3.3.2): a joint whose bone leaves the body moves along its chain until
-//    none does.
+//  - end joints: head_top = the torso's end point; hand halfway from the finger tips to
+//    the wrist; foot at foot_fraction of the toe -> ankle chain;
+//  - from the segmentation (3.3.1 (2)): the cuts cannot see the joints themselves, so the
+//    shoulder sits shoulder_above_armpit above the arm chain's root at the armpit cut (a
+//    T-pose: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
+//    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
+//    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
+//  - from the cross-section profile (3.3.1 (3)): the wrist at the narrowest geodesic
+//    isoline past the fingers, the neck at the thinnest horizontal torso section above the
+//    armpits; the ankle on the fitted shank axis at ankle_height (the thinnest shank
+//    section lies well above the ankle joint);
+//  - elbow and knee from proportions (eq. 6, published segment ratios), taken on the
+//    chain, which follows a bent limb (3.3.1 (4));
+//  - refinement (3.3.2): a joint whose bone leaves the body moves to nearby points of its
+//    chain until none does, within max_refine_move.
 // All in the canonical frame (algo/orientation.h).
 #pragma once
 
