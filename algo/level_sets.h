@@ -21,6 +21,12 @@
 // repeats; it is treated as the sorted set. Bad queries (null mesh, field size != vertex
 // count, step <= 0, more than 2^24 levels, subset index out of range) throw
 // std::invalid_argument; see host/level_set_plan.h.
+//
+// Speed (bench/bench_level_sets.cpp, 2 cores, PoCL 3.1; a 5M-triangle sphere): 200
+// planes about 55-60 ms on either backend, 50 isolines about 26 ms (TBB) / 34 ms
+// (OpenCL); the single-thread reference 150 / 105 ms. PoCL's worker threads must be
+// woken for every kernel, so the OpenCL backend loses more than TBB when other
+// processes compete for the cores.
 #pragma once
 
 #include "core/level_sets.h"
