@@ -174,20 +174,20 @@ Mesh load_real(const char* name) {
   return load_mesh(std::string(BODYSKEL_SHARED_DIR) + "/datasets/real/" + name + "/mesh.obj");
 }
 
-TEST(TestMeshes, AreClosedAndOutward) {
+TEST(LevelSetsTestMeshes, AreClosedAndOutward) {
   for (const Mesh& m : {uv_sphere(12, 24), closed_cylinder(5, 16, 1, 2), torus(24, 12, 2, 0.5f)})
     EXPECT_GT(test_meshes::signed_volume6(m), 0);
 }
 
 // --- the reference against the contract ---------------------------------------------
 
-TEST(Reference, SphereSlicesFollowContract) {
+TEST(LevelSetsReference, SphereSlicesFollowContract) {
   const Mesh m = uv_sphere(20, 40);
   const LevelSetQuery q = LevelSetQuery::slices(m, Vec3::UnitZ(), spacing_over(m, Vec3::UnitZ(), 17));
   check_contract(q, reference_level_sets(q));
 }
 
-TEST(Reference, TiesOnGridFollowContract) {
+TEST(LevelSetsReference, TiesOnGridFollowContract) {
   // Coordinates and levels are multiples of 1/4: many vertices sit exactly on a level.
   const Mesh m = random_mesh(300, 1500, 7, 4);
   const LevelSetQuery q = LevelSetQuery::slices(m, Vec3(0, 1, 0), {-1.0f, 0.25f, 9});
@@ -196,7 +196,7 @@ TEST(Reference, TiesOnGridFollowContract) {
   check_contract(q, r);
 }
 
-TEST(Reference, FieldWithSubsetFollowsContract) {
+TEST(LevelSetsReference, FieldWithSubsetFollowsContract) {
   const Mesh m = random_mesh(200, 800, 3);
   std::vector<float> field(m.vertex_count());
   for (uint32_t v = 0; v < m.vertex_count(); ++v) field[v] = (m.positions[v] - Vec3(0.3f, 0, 0)).norm();
@@ -208,7 +208,7 @@ TEST(Reference, FieldWithSubsetFollowsContract) {
 
 // --- orientation -------------------------------------------------------------------
 
-TEST(Orientation, SphereAndCylinderLoopsAreCounterClockwiseFromAbove) {
+TEST(LevelSetsOrientation, SphereAndCylinderLoopsAreCounterClockwiseFromAbove) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const auto tbb = make_tbb_level_sets();
@@ -234,7 +234,7 @@ TEST(Orientation, SphereAndCylinderLoopsAreCounterClockwiseFromAbove) {
   }
 }
 
-TEST(Orientation, TorusHasOuterCounterClockwiseAndInnerClockwiseLoops) {
+TEST(LevelSetsOrientation, TorusHasOuterCounterClockwiseAndInnerClockwiseLoops) {
   const Mesh m = torus(64, 32, 2.0f, 0.5f);
   const LevelSetQuery q = LevelSetQuery::slices(m, Vec3::UnitZ(), {-0.3f, 0.1f, 7});
   const std::vector<double> areas = loop_areas(make_tbb_level_sets()->compute(q));
@@ -247,7 +247,7 @@ TEST(Orientation, TorusHasOuterCounterClockwiseAndInnerClockwiseLoops) {
 
 // b - a runs along g x n (g: the scalar's gradient, n: the winding normal) for a linear
 // field g . p on random triangles, on every backend.
-TEST(Orientation, SegmentsRunAlongGradientCrossNormal) {
+TEST(LevelSetsOrientation, SegmentsRunAlongGradientCrossNormal) {
   const Mesh m = random_mesh(400, 3000, 11);
   const Vec3 g = Vec3(0.3f, -0.5f, 0.8f);
   std::vector<float> field(m.vertex_count());
@@ -301,7 +301,7 @@ void expect_backends_agree(const LevelSetQuery& q, const LevelSetEngine* cl, con
   }
 }
 
-TEST(Backends, SlicesAgreeWithReference) {
+TEST(LevelSetsBackends, SlicesAgreeWithReference) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   for (const Case& c : agreement_cases()) {
@@ -316,7 +316,7 @@ TEST(Backends, SlicesAgreeWithReference) {
                         "grid ties on levels");
 }
 
-TEST(Backends, IsolinesAgreeWithReference) {
+TEST(LevelSetsBackends, IsolinesAgreeWithReference) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   for (const Case& c : agreement_cases()) {
@@ -329,7 +329,7 @@ TEST(Backends, IsolinesAgreeWithReference) {
   }
 }
 
-TEST(Backends, RealModelAgreesWithReference) {
+TEST(LevelSetsBackends, RealModelAgreesWithReference) {
   const Mesh m = load_real("mh_male");
   ASSERT_GT(m.triangle_count(), 26000u);
   std::string why;
@@ -354,7 +354,7 @@ TEST(Backends, RealModelAgreesWithReference) {
 
 // --- edge cases --------------------------------------------------------------------
 
-TEST(EdgeCases, EmptyQueries) {
+TEST(LevelSetsEdgeCases, EmptyQueries) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const auto tbb = make_tbb_level_sets();
@@ -376,7 +376,7 @@ TEST(EdgeCases, EmptyQueries) {
   }
 }
 
-TEST(EdgeCases, SubsetIsTheFilteredFullResultInAnyOrder) {
+TEST(LevelSetsEdgeCases, SubsetIsTheFilteredFullResultInAnyOrder) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const Mesh m = uv_sphere(80, 160);
@@ -417,7 +417,7 @@ TEST(EdgeCases, SubsetIsTheFilteredFullResultInAnyOrder) {
   }
 }
 
-TEST(EdgeCases, InfiniteFieldValuesRemoveTheirTriangles) {
+TEST(LevelSetsEdgeCases, InfiniteFieldValuesRemoveTheirTriangles) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const Mesh m = uv_sphere(40, 80);
@@ -442,7 +442,7 @@ TEST(EdgeCases, InfiniteFieldValuesRemoveTheirTriangles) {
   expect_backends_agree(q, cl, "holed field");
 }
 
-TEST(EdgeCases, BadQueriesThrow) {
+TEST(LevelSetsEdgeCases, BadQueriesThrow) {
   const auto tbb = make_tbb_level_sets();
   const Mesh m = uv_sphere(8, 16);
   const std::vector<float> short_field(3, 0.0f);
@@ -469,7 +469,7 @@ TEST(EdgeCases, BadQueriesThrow) {
   }
 }
 
-TEST(EdgeCases, ManyLevelsUseFewerChunks) {
+TEST(LevelSetsEdgeCases, ManyLevelsUseFewerChunks) {
   // 1.5M levels (about 1500 of them within the mesh): a chunks x levels table as for few
   // levels would be too large, so the plan uses fewer chunks than the mesh size asks
   // for; results must not change.
@@ -482,7 +482,7 @@ TEST(EdgeCases, ManyLevelsUseFewerChunks) {
   expect_backends_agree(q, opencl_engine(&why), "1.5M levels");
 }
 
-TEST(EdgeCases, DenseAndCollidingLevels) {
+TEST(LevelSetsEdgeCases, DenseAndCollidingLevels) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   // Thousands of levels per triangle: beyond what one packed range word holds.
@@ -504,7 +504,7 @@ TEST(EdgeCases, DenseAndCollidingLevels) {
 
 // --- threads, factory, context -----------------------------------------------------
 
-TEST(Threads, ConcurrentComputeOnOneEngine) {
+TEST(LevelSetsThreads, ConcurrentComputeOnOneEngine) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
   const auto tbb = make_tbb_level_sets();
@@ -535,7 +535,7 @@ TEST(Threads, ConcurrentComputeOnOneEngine) {
   }
 }
 
-TEST(Factory, PicksTheRequestedBackend) {
+TEST(LevelSetsFactory, PicksTheRequestedBackend) {
   EXPECT_EQ(make_level_set_engine(Backend::Tbb)->backend(), Backend::Tbb);
   EXPECT_EQ(make_tbb_level_sets()->name(), "tbb");
   std::string notice;
@@ -551,7 +551,7 @@ TEST(Factory, PicksTheRequestedBackend) {
   }
 }
 
-TEST(Context, UnknownDeviceNameThrowsWithTheChoices) {
+TEST(OpenClContext, UnknownDeviceNameThrowsWithTheChoices) {
   std::string why;
   if (!opencl_engine(&why)) GTEST_SKIP() << "no OpenCL: " << why;
   try {
@@ -562,7 +562,7 @@ TEST(Context, UnknownDeviceNameThrowsWithTheChoices) {
   }
 }
 
-TEST(Context, SharedContextIsBuiltOnce) {
+TEST(OpenClContext, SharedContextIsBuiltOnce) {
   std::string why;
   if (!opencl_engine(&why)) GTEST_SKIP() << "no OpenCL: " << why;
   EXPECT_EQ(OpenClContext::shared().get(), OpenClContext::shared().get());
