@@ -1,20 +1,19 @@
 // Synthetic bodies from datasets_gen with exact ground truth: joint accuracy over a mixed
 // set (poses, proportions, frames, units) scored by ../shared/tools/score.py, and the part
 // labels against the generator's.
-#include "fixtures.h"
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "algo/inside_test.h"
 #include "algo/mesh_bvh.h"
 #include "core/error.h"
 #include "datasets_gen/synthetic_body.h"
+#include "fixtures.h"
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <cstdio>
-#include <filesystem>
 
 namespace bodyskel {
 namespace {
@@ -47,8 +46,8 @@ TEST(Synthetic, MixedSetAccuracy) {
     }
   }
   EXPECT_EQ(failed, 0);
-  const std::string cmd = "python3 " + std::string(BODYSKEL_SHARED_DIR) + "/tools/score.py --set " +
-                          archive.out_dir + " " + (root / "pred").string() + " --json";
+  const std::string cmd = "python3 " + std::string(BODYSKEL_SHARED_DIR) + "/tools/score.py --set " + archive.out_dir +
+                          " " + (root / "pred").string() + " --json";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string text;
@@ -61,7 +60,9 @@ TEST(Synthetic, MixedSetAccuracy) {
   fs::remove_all(root);
 }
 
-TEST(Synthetic, LabelsAgreeWithTheGenerator) {
+// Two clean bodies of 30k triangles in each pose, extracted with the TBB engine.
+template <typename Check>
+void for_each_pose_body(Check check) {
   for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
     RandomBodyOptions options;
     options.pose = pose;
@@ -70,23 +71,30 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
       gen.target_triangles = 30000;
       const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
       const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      size_t agree = 0, counted = 0;
-      for (size_t v = 0; v < body.vertex_part.size(); ++v) {
-        if (body.vertex_part[v] == kNoPart) continue;
-        ++counted;
-        agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
-      }
-      const double fraction = static_cast<double>(agree) / static_cast<double>(counted);
-      // The segmentation issue asks for 97 %; measured 87-90 % (2026-12-12). The generator
-      // gives the deltoid to the arm and the buttocks to the leg (flesh of the nearest
-      // primitive), while the paper's cuts are planes at the armpit and the crotch, which
-      // leave both to the torso. This guards the level reached; closing the gap needs
-      // boundaries that follow the hip crease and the shoulder cap.
-      EXPECT_GE(fraction, 0.85) << "pose " << static_cast<int>(pose) << " seed " << seed;
-      RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
-                     std::to_string(fraction));
+      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + " seed " + std::to_string(seed));
+      check(pose, seed, body, r);
     }
   }
+}
+
+TEST(Synthetic, LabelsAgreeWithTheGenerator) {
+  for_each_pose_body([](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
+    size_t agree = 0, counted = 0;
+    for (size_t v = 0; v < body.vertex_part.size(); ++v) {
+      if (body.vertex_part[v] == kNoPart) continue;
+      ++counted;
+      agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
+    }
+    const double fraction = static_cast<double>(agree) / static_cast<double>(counted);
+    // The segmentation issue asks for 97 %; measured 87-90 % (2026-12-12). The generator
+    // gives the deltoid to the arm and the buttocks to the leg (flesh of the nearest
+    // primitive), while the paper's cuts are planes at the armpit and the crotch, which
+    // leave both to the torso. This guards the level reached; closing the gap needs
+    // boundaries that follow the hip crease and the shoulder cap.
+    EXPECT_GE(fraction, 0.85) << "pose " << static_cast<int>(pose) << " seed " << seed;
+    RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
+                   std::to_string(fraction));
+  });
 }
 
 float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -96,38 +104,30 @@ float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 }
 
 TEST(Synthetic, CurveSkeletonNodesLieInsideNearTheBones) {
-  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
-    RandomBodyOptions options;
-    options.pose = pose;
-    for (uint64_t seed : {3u, 11u}) {
-      GenOptions gen;
-      gen.target_triangles = 30000;
-      const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
-      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      const Mesh canonical = canonical_copy(body.mesh, r.frame);
-      const TriangleBvh bvh(canonical);
-      const InsideTest inside(canonical, bvh);
-      double sum = 0;
-      int nodes = 0, outside = 0;
-      for (const PartSkeleton& part : r.skeleton.parts)
-        for (const SkeletonNode& node : part.nodes) {
-          float nearest = std::numeric_limits<float>::infinity();
-          for (int j = 0; j < kJointCount; ++j)
-            if (const auto parent = joint_parent(static_cast<Joint>(j)))
-              nearest = std::min(nearest, segment_distance(node.position, r.frame.to_canonical(body.joints[*parent]),
-                                                           r.frame.to_canonical(body.joints[static_cast<Joint>(j)])));
-          sum += nearest;
-          ++nodes;
-          outside += !inside.inside(node.position);
-        }
-      EXPECT_EQ(outside, 0) << "pose " << static_cast<int>(pose) << " seed " << seed;
-      // The curve-skeleton issue asks for under 1 % of stature; measured 2026-12-12:
-      // 0.77-0.99 % for A and arms down, 1.03-1.45 % for T-poses (cause not analysed yet).
-      // This guards the level reached.
-      EXPECT_LT(sum / nodes / r.frame.stature, pose == Pose::T ? 0.016 : 0.01)
-          << "pose " << static_cast<int>(pose) << " seed " << seed;
-    }
-  }
+  for_each_pose_body([](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
+    const Mesh canonical = canonical_copy(body.mesh, r.frame);
+    const TriangleBvh bvh(canonical);
+    const InsideTest inside(canonical, bvh);
+    double sum = 0;
+    int nodes = 0, outside = 0;
+    for (const PartSkeleton& part : r.skeleton.parts)
+      for (const SkeletonNode& node : part.nodes) {
+        float nearest = std::numeric_limits<float>::infinity();
+        for (int j = 0; j < kJointCount; ++j)
+          if (const auto parent = joint_parent(static_cast<Joint>(j)))
+            nearest = std::min(nearest, segment_distance(node.position, r.frame.to_canonical(body.joints[*parent]),
+                                                         r.frame.to_canonical(body.joints[static_cast<Joint>(j)])));
+        sum += nearest;
+        ++nodes;
+        outside += !inside.inside(node.position);
+      }
+    EXPECT_EQ(outside, 0) << "pose " << static_cast<int>(pose) << " seed " << seed;
+    // The curve-skeleton issue asks for under 1 % of stature; measured 2026-12-12:
+    // 0.77-0.99 % for A and arms down, 1.03-1.45 % for T-poses (cause not analysed yet).
+    // This guards the level reached.
+    EXPECT_LT(sum / nodes / r.frame.stature, pose == Pose::T ? 0.016 : 0.01)
+        << "pose " << static_cast<int>(pose) << " seed " << seed;
+  });
 }
 
 }  // namespace
