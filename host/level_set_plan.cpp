@@ -53,6 +53,7 @@ LevelSetPlan plan_level_sets(const LevelSetQuery& query) {
   const uint64_t chunks = std::min<uint64_t>({by_table, by_size, LevelSetLimits::kMaxChunks});
   plan.chunk = static_cast<uint32_t>((uint64_t(plan.items) + chunks - 1) / chunks);
   plan.chunks = (plan.items + plan.chunk - 1) / plan.chunk;
+  plan.use_bins = uint64_t(plan.items) * 2 >= mesh.vertex_count();
   return plan;
 }
 

@@ -29,6 +29,11 @@ struct LevelSetPlan {
   uint32_t chunk = 0;                  // items per chunk
   uint32_t chunks = 0;                 // ceil(items / chunk); 0 when nothing to do
   uint32_t stride = 0;                 // histogram row length: levels + 1
+  // Whether a vectorised backend (OpenCL) should bin every vertex first
+  // (kernels/level_set_triangle.h): when the items are at least half the vertex count,
+  // binning each vertex once is cheaper than searching levels per item (a closed mesh
+  // has about two triangles per vertex).
+  bool use_bins = false;
   std::vector<uint32_t> sorted_subset; // the caller's subset sorted and deduplicated,
                                        // when it was not strictly ascending already
   // Triangles to cut, strictly ascending; empty = all of them.

@@ -19,11 +19,11 @@ cl::Buffer wrap(const cl::Context& ctx, cl_mem_flags access, const T* data, size
                     const_cast<T*>(data));
 }
 
-// The leading BS_QUERY_PARAMS arguments of level_sets_count / level_sets_write; returns
+// The leading BS_QUERY_PARAMS arguments of the bins, count and write kernels; returns
 // the next argument index.
 cl_uint set_query_args(cl::Kernel& k, const LevelSetPlan& plan, const cl::Buffer& positions,
                        const cl::Buffer& indices, const cl::Buffer* field,
-                       const cl::Buffer* subset) {
+                       const cl::Buffer* subset, const cl::Buffer* bins) {
   const LevelSetQuery& q = plan.query;
   cl_uint i = 0;
   k.setArg(i++, positions);
@@ -31,6 +31,7 @@ cl_uint set_query_args(cl::Kernel& k, const LevelSetPlan& plan, const cl::Buffer
   // A null buffer argument reads as a null pointer in the kernel.
   if (field) k.setArg(i++, *field); else k.setArg(i++, sizeof(cl_mem), nullptr);
   if (subset) k.setArg(i++, *subset); else k.setArg(i++, sizeof(cl_mem), nullptr);
+  if (bins) k.setArg(i++, *bins); else k.setArg(i++, sizeof(cl_mem), nullptr);
   k.setArg(i++, cl_uint(plan.items));
   k.setArg(i++, cl_uint(plan.chunk));
   k.setArg(i++, cl_uint(q.spacing.count));
@@ -82,32 +83,36 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
     // Scratch for the passes, in host memory as well: the host allocator reuses it from
     // one call to the next, where fresh device allocations cost page faults every call.
     // Uninitialised: every entry is written before it is read.
-    const std::unique_ptr<uint32_t[]> scratch(new uint32_t[size_t(plan.table_entries()) + 2 * size_t(plan.items)]);
+    const size_t vertices = plan.use_bins ? mesh.vertex_count() : 0;
+    const std::unique_ptr<uint32_t[]> scratch(
+        new uint32_t[size_t(plan.table_entries()) + size_t(plan.items) + vertices]);
     uint32_t* const table_mem = scratch.get();
     uint32_t* const cut_mem = table_mem + plan.table_entries();
-    uint32_t* const ranges_mem = cut_mem + plan.items;
     cl::Buffer table = wrap(ctx, CL_MEM_READ_WRITE, table_mem, plan.table_entries());
     cl::Buffer cut = wrap(ctx, CL_MEM_READ_WRITE, cut_mem, plan.items);
-    cl::Buffer ranges = wrap(ctx, CL_MEM_READ_WRITE, ranges_mem, plan.items);
+    cl::Buffer bins;
+    if (plan.use_bins) bins = wrap(ctx, CL_MEM_READ_WRITE, cut_mem + plan.items, vertices);
+    const cl::Buffer* bins_arg = plan.use_bins ? &bins : nullptr;
     std::vector<uint32_t> totals(levels);
     cl::Buffer totals_buf = wrap(ctx, CL_MEM_WRITE_ONLY, totals.data(), totals.size());
 
-    // The per-item ranges: data-parallel, vectorised by PoCL across a work-group.
-    static constexpr const char* kRangeKernels[2][2] = {
-        {"level_sets_range_slices", "level_sets_range_slices_subset"},
-        {"level_sets_range_field", "level_sets_range_field_subset"}};
-    cl::Kernel range = context_->make_kernel(kRangeKernels[query.use_field][subset_arg != nullptr]);
-    cl_uint arg = set_query_args(range, plan, positions, indices, field_arg, subset_arg);
-    range.setArg(arg, ranges);
-    queue.enqueueNDRangeKernel(range, cl::NullRange, padded(plan.items, range, 256),
-                               cl::NDRange(group_size(range, 256)));
+    cl_uint arg = 0;
+    if (plan.use_bins) {
+      // Data-parallel over vertices: PoCL vectorises it across a work-group.
+      cl::Kernel binning = context_->make_kernel(query.use_field ? "level_sets_bins_field"
+                                                                 : "level_sets_bins_slices");
+      arg = set_query_args(binning, plan, positions, indices, field_arg, subset_arg, nullptr);
+      binning.setArg(arg++, cl_uint(vertices));
+      binning.setArg(arg, bins);
+      queue.enqueueNDRangeKernel(binning, cl::NullRange, padded(vertices, binning, 256),
+                                 cl::NDRange(group_size(binning, 256)));
+    }
 
     // Count and write: one work-item per work-group, each a serial loop over its chunk
     // (nothing to vectorise across work-items); PoCL spreads work-groups over cores.
     const cl::NDRange one(1);
     cl::Kernel count = context_->make_kernel("level_sets_count");
-    arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg);
-    count.setArg(arg++, ranges);
+    arg = set_query_args(count, plan, positions, indices, field_arg, subset_arg, bins_arg);
     count.setArg(arg++, table);
     count.setArg(arg, cut);
     queue.enqueueNDRangeKernel(count, cl::NullRange, cl::NDRange(plan.chunks), one);
@@ -133,8 +138,7 @@ LevelSets OpenClLevelSets::compute(const LevelSetQuery& query) const {
       const cl::Buffer segments =
           wrap(ctx, CL_MEM_WRITE_ONLY, out.segments.data(), out.segments.size());
       cl::Kernel write = context_->make_kernel("level_sets_write");
-      arg = set_query_args(write, plan, positions, indices, field_arg, subset_arg);
-      write.setArg(arg++, ranges);
+      arg = set_query_args(write, plan, positions, indices, field_arg, subset_arg, bins_arg);
       write.setArg(arg++, table);
       write.setArg(arg++, cut);
       write.setArg(arg++, offsets);

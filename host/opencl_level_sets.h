@@ -1,12 +1,12 @@
 // The OpenCL implementation of the level-set primitive (core/level_sets.h): the passes
-// of kernels/level_set_triangle.h as kernels of kernels/level_sets.cl: per-item level
-// ranges (one work-item per triangle, vectorised by PoCL), then count, scan and write
-// (one work-item per chunk of triangles, or per level). Every buffer is zero-copy
-// (CL_MEM_USE_HOST_PTR) over host memory: the mesh positions, indices and field are the
-// caller's, the result arrays the returned LevelSets', and the scratch (ranges and the
-// list of cut items, 4 bytes per triangle each, and the chunks x levels histogram
-// table) one host allocation per call, which the host allocator recycles between calls
-// (fresh device allocations page-faulted every time: about 8 ms a call at 5M triangles).
+// of kernels/level_set_triangle.h as kernels of kernels/level_sets.cl: vertex bins (one
+// work-item per vertex, vectorised by PoCL), then count, scan and write (one work-item
+// per chunk of triangles, or per level). Every buffer is zero-copy (CL_MEM_USE_HOST_PTR)
+// over host memory: the mesh positions, indices and field are the caller's, the result
+// arrays the returned LevelSets', and the scratch (bins, 4 bytes per vertex; the list of
+// cut items, 4 bytes per triangle; the chunks x levels histogram table) one host
+// allocation per call, which the host allocator recycles between calls (fresh device
+// allocations page-faulted every time: about 8 ms a call at 5M triangles).
 //
 // algo/level_sets.h wraps this as a LevelSetEngine; use that unless you need the OpenCL
 // engine by itself.

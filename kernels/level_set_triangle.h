@@ -15,18 +15,25 @@
 //
 // Identical cut decisions on every backend: s = (x*dx + y*dy) + z*dz and v_k are computed
 // by the same IEEE operations in the same order, without contraction into FMA (the
-// pragma below for OpenCL; -ffp-contract=off for the C++ twin, see CMakeLists.txt). The
-// range of cutting levels is estimated with 1 / step and then corrected by exact
+// pragma below for OpenCL; -ffp-contract=off for the C++ twin, see CMakeLists.txt).
+// Level searches start from an estimate with 1 / step and are then corrected by exact
 // comparisons against v_k, so the estimate's rounding never decides a cut.
 //
-// Work is split into chunks of consecutive query items (triangles, or subset entries).
-// Three passes, no atomics (OpenCL runs a vectorised per-item range kernel ahead of the
-// count pass; the twin finds the ranges inside it): count (each chunk builds its
-// per-level histogram row and lists its cut items), scan (each level scans its column over chunks, giving each
-// chunk's first slot inside the level), write (each chunk writes the segments of its
-// listed items; within a level, chunks and items are in ascending order, so the output
-// is grouped by level then by triangle, deterministically). Usually only a small share
-// of the triangles is cut, so the write pass revisits only those.
+// Vertex bins: bin(s) = the number of levels with v_k <= s = the first k with v_k > s.
+// As v_k does not decrease with k, level k cuts a triangle iff
+//   min(bin) <= k < max(bin)   over its three corners,
+// so with bins computed once per vertex a triangle needs no float work to find its
+// levels. The OpenCL backend computes them (a vectorised kernel) when the query covers
+// at least about half the mesh (LevelSetPlan::use_bins); otherwise, and always in the
+// scalar TBB twin, each triangle searches its own levels.
+//
+// Passes, no atomics: [bins (per vertex)], count (each chunk of
+// consecutive items builds its per-level histogram row and lists its cut items), scan
+// (each level scans its column over the chunks, giving each chunk's first slot inside
+// the level), write (each chunk writes the segments of its listed items; within a
+// level, chunks and items are in ascending order, so the output is grouped by level
+// then by triangle, deterministically). Usually only a small share of the triangles is
+// cut, so the write pass revisits only those.
 #ifndef BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
 #define BODYSKEL_KERNELS_LEVEL_SET_TRIANGLE_H
 
@@ -90,6 +97,7 @@ typedef struct {
   BS_GLOBAL const bs_uint* indices;  // 3 per triangle, winding order
   BS_GLOBAL const float* field;      // one per vertex, or null
   BS_GLOBAL const bs_uint* subset;   // triangle per item, or null
+  BS_GLOBAL const bs_uint* bins;     // bin per vertex (see above), or null
   bs_uint items;                     // number of items
   bs_uint chunk;                     // items per chunk (the last chunk may be shorter)
   bs_uint levels;                    // spacing.count
@@ -132,49 +140,55 @@ BS_INLINE bs_span bs_scalar_span(const bs_tri* t) {
 }
 
 // Written so that NaN fails too.
-BS_INLINE int bs_span_finite(bs_span r) { return r.lo >= -BS_FLT_MAX && r.hi <= BS_FLT_MAX; }
+BS_INLINE int bs_finite(float x) { return x >= -BS_FLT_MAX && x <= BS_FLT_MAX; }
 
-// Loads item `item`'s corners and scalars; no levels yet (lo > hi).
-BS_INLINE bs_tri bs_load_corners(const bs_query* q, bs_uint item) {
+// Item `item`'s triangle and corner indices; scalars zero, no levels (lo > hi).
+BS_INLINE bs_tri bs_load_indices(const bs_query* q, bs_uint item) {
   bs_tri t;
   t.triangle = q->subset ? q->subset[item] : item;
   BS_GLOBAL const bs_uint* idx = q->indices + 3 * (size_t)t.triangle;
   t.v[0] = idx[0];
   t.v[1] = idx[1];
   t.v[2] = idx[2];
-  t.s[0] = bs_scalar(q, t.v[0]);
-  t.s[1] = bs_scalar(q, t.v[1]);
-  t.s[2] = bs_scalar(q, t.v[2]);
+  t.s[0] = t.s[1] = t.s[2] = 0.0f;
   t.lo = 0;
   t.hi = -1;
   return t;
 }
 
-// Finds the levels cutting t. A triangle with a non-finite scalar (+inf marks vertices
-// outside an isoline domain) is cut by none.
-BS_INLINE void bs_find_levels(const bs_query* q, bs_tri* tri) {
-  const bs_span span = bs_scalar_span(tri);
-  if (!bs_span_finite(span) || q->levels == 0) return;
-  const float lo_s = span.lo, hi_s = span.hi;
+// bs_load_indices plus the corner scalars.
+BS_INLINE bs_tri bs_load_corners(const bs_query* q, bs_uint item) {
+  bs_tri t = bs_load_indices(q, item);
+  t.s[0] = bs_scalar(q, t.v[0]);
+  t.s[1] = bs_scalar(q, t.v[1]);
+  t.s[2] = bs_scalar(q, t.v[2]);
+  return t;
+}
+
+// The first k with v_k > x (levels when there is none), for a finite x. The estimate
+// is clamped before the float-to-int conversion; the loops make it exact (they rarely
+// iterate: only where rounding puts x next to a level, or where consecutive levels round
+// to the same float).
+BS_INLINE bs_int bs_first_above(const bs_query* q, float x) {
   const bs_int n = (bs_int)q->levels;
-  // lo = the first k with v_k > lo_s. The estimate is clamped before the float-to-int
-  // conversion; the loops make it exact (they rarely iterate: only where rounding puts
-  // lo_s next to a level, or where consecutive levels round to the same float).
-  float e_lo = (lo_s - q->first) * q->inv_step + 1.0f;
-  e_lo = e_lo < 0.0f ? 0.0f : (e_lo > (float)n ? (float)n : e_lo);
-  bs_int lo = (bs_int)e_lo;
-  while (lo > 0 && bs_level_value(q, lo - 1) > lo_s) --lo;
-  while (lo < n && bs_level_value(q, lo) <= lo_s) ++lo;
-  tri->lo = lo;
+  float e = (x - q->first) * q->inv_step + 1.0f;
+  e = e < 0.0f ? 0.0f : (e > (float)n ? (float)n : e);
+  bs_int k = (bs_int)e;
+  while (k > 0 && bs_level_value(q, k - 1) > x) --k;
+  while (k < n && bs_level_value(q, k) <= x) ++k;
+  return k;
+}
+
+// Finds the levels cutting t from its scalars. A triangle with a non-finite scalar
+// (+inf marks vertices outside an isoline domain) is cut by none.
+BS_INLINE void bs_find_levels(const bs_query* q, bs_tri* t) {
+  const bs_span span = bs_scalar_span(t);
+  if (!bs_finite(span.lo) || !bs_finite(span.hi) || q->levels == 0) return;
+  const bs_int lo = bs_first_above(q, span.lo);
+  t->lo = lo;
   // Most triangles lie between two levels: then v_lo > hi_s and there is nothing to cut.
-  if (lo == n || bs_level_value(q, lo) > hi_s) return;
-  // hi = the last k with v_k <= hi_s; at least lo.
-  float e_hi = (hi_s - q->first) * q->inv_step;
-  e_hi = e_hi < (float)lo ? (float)lo : (e_hi > (float)(n - 1) ? (float)(n - 1) : e_hi);
-  bs_int hi = (bs_int)e_hi;
-  while (hi + 1 < n && bs_level_value(q, hi + 1) <= hi_s) ++hi;
-  while (bs_level_value(q, hi) > hi_s) --hi;
-  tri->hi = hi;
+  if (lo == (bs_int)q->levels || bs_level_value(q, lo) > span.hi) return;
+  t->hi = bs_first_above(q, span.hi) - 1;
 }
 
 // bs_load_corners and bs_find_levels.
@@ -184,46 +198,55 @@ BS_INLINE bs_tri bs_load_triangle(const bs_query* q, bs_uint item) {
   return t;
 }
 
-// A level range packed into one word: (first cutting level << 8) | count; 0: not cut.
-// Count BS_RANGE_EXACT: the quick path below could not settle the range (rare), or it
-// holds 255 levels or more; bs_load_triangle decides then.
-#define BS_RANGE_EXACT 255u
+// Bins of vertices with a non-finite scalar, and of those whose quick bin below was not
+// settled (rare; their triangles take bs_find_levels).
+#define BS_BIN_OUTSIDE 0xFFFFFFFFu
+#define BS_BIN_UNKNOWN 0xFFFFFFFEu
 
 // v_k for an integer-valued float k: the same operations as bs_level_value.
 BS_INLINE float bs_level_valuef(const bs_query* q, float k) { return q->first + k * q->step; }
 
-// The cutting range of `item` as bs_load_triangle finds it, but without loops or
-// data-dependent branches, so that PoCL vectorises the range kernel across work-items:
-// one correction step each way from the estimates, then a check that both bounds are
-// exact. Level indices are integer-valued floats here (exact below 2^24).
-BS_INLINE bs_uint bs_item_range(const bs_query* q, bs_uint item) {
-  const bs_tri t = bs_load_corners(q, item);
-  const bs_span span = bs_scalar_span(&t);
-  // Non-finite scalars are replaced to keep the arithmetic below defined; the triangle
-  // is reported as not cut.
-  const int finite = bs_span_finite(span);
-  const float lo_s = finite ? span.lo : 0.0f;
-  const float hi_s = finite ? span.hi : 0.0f;
+// Vertex v's bin without loops or data-dependent branches, so that PoCL vectorises the
+// bins kernel: one correction step each way from the estimate, then a check that the
+// result is exact (BS_BIN_UNKNOWN where it is not). The bin is an integer-valued float
+// here (exact below 2^24).
+BS_INLINE bs_uint bs_vertex_bin_quick(const bs_query* q, bs_uint v) {
+  const float s = bs_scalar(q, v);
+  const int finite = bs_finite(s);
+  const float x = finite ? s : 0.0f;  // keeps the arithmetic below defined
   const float n = (float)q->levels;
-  // lo: the first k with v_k > lo_s; hi: the last k with v_k <= hi_s.
-  float lo = (lo_s - q->first) * q->inv_step + 1.0f;
-  lo = lo < 0.0f ? 0.0f : (lo > n ? n : lo);
-  lo = (float)(bs_int)lo;
-  lo = lo > 0.0f && bs_level_valuef(q, lo - 1.0f) > lo_s ? lo - 1.0f : lo;
-  lo = lo < n && bs_level_valuef(q, lo) <= lo_s ? lo + 1.0f : lo;
-  float hi = (hi_s - q->first) * q->inv_step;
-  hi = hi < -1.0f ? -1.0f : (hi > n - 1.0f ? n - 1.0f : hi);
-  hi = (float)(bs_int)hi;
-  hi = hi + 1.0f < n && bs_level_valuef(q, hi + 1.0f) <= hi_s ? hi + 1.0f : hi;
-  hi = hi >= 0.0f && bs_level_valuef(q, hi) > hi_s ? hi - 1.0f : hi;
-  const int exact = (lo == 0.0f || bs_level_valuef(q, lo - 1.0f) <= lo_s) &&
-                    (lo == n || bs_level_valuef(q, lo) > lo_s) &&
-                    (hi < 0.0f || bs_level_valuef(q, hi) <= hi_s) &&
-                    (hi + 1.0f >= n || bs_level_valuef(q, hi + 1.0f) > hi_s);
-  const float count = hi - lo + 1.0f;
-  if (!finite || (exact && count <= 0.0f)) return 0;
-  if (!exact || count >= (float)BS_RANGE_EXACT) return BS_RANGE_EXACT;
-  return ((bs_uint)lo << 8) | (bs_uint)count;
+  float b = (x - q->first) * q->inv_step + 1.0f;
+  b = b < 0.0f ? 0.0f : (b > n ? n : b);
+  b = (float)(bs_int)b;
+  b = b > 0.0f && bs_level_valuef(q, b - 1.0f) > x ? b - 1.0f : b;
+  b = b < n && bs_level_valuef(q, b) <= x ? b + 1.0f : b;
+  const int exact = (b == 0.0f || bs_level_valuef(q, b - 1.0f) <= x) &&
+                    (b == n || bs_level_valuef(q, b) > x);
+  return !finite ? BS_BIN_OUTSIDE : (exact ? (bs_uint)b : BS_BIN_UNKNOWN);
+}
+
+// Sets t's levels from the bins of its corners t->v. Returns 0, leaving t unchanged,
+// when a bin is unknown: the caller then takes bs_find_levels.
+BS_INLINE int bs_levels_from_bins(const bs_query* q, bs_tri* t) {
+  const bs_uint b0 = q->bins[t->v[0]], b1 = q->bins[t->v[1]], b2 = q->bins[t->v[2]];
+  if (b0 == BS_BIN_OUTSIDE || b1 == BS_BIN_OUTSIDE || b2 == BS_BIN_OUTSIDE) return 1;
+  if (b0 == BS_BIN_UNKNOWN || b1 == BS_BIN_UNKNOWN || b2 == BS_BIN_UNKNOWN) return 0;
+  bs_uint lo = b0 < b1 ? b0 : b1;
+  lo = b2 < lo ? b2 : lo;
+  bs_uint end = b0 > b1 ? b0 : b1;
+  end = b2 > end ? b2 : end;
+  t->lo = (bs_int)lo;
+  t->hi = (bs_int)end - 1;
+  return 1;
+}
+
+// The levels cutting `item` (scalars only loaded where the bins cannot tell).
+BS_INLINE bs_tri bs_item_levels(const bs_query* q, bs_uint item) {
+  if (q->bins) {
+    bs_tri t = bs_load_indices(q, item);
+    if (bs_levels_from_bins(q, &t)) return t;
+  }
+  return bs_load_triangle(q, item);
 }
 
 // The point where level value v crosses the edge between vertices va and vb (scalars
@@ -280,28 +303,18 @@ BS_INLINE bs_uint bs_chunk_end(const bs_query* q, bs_uint c) {
 // Pass 1: row[k] = number of segments chunk c has in level k (k < levels), and
 // row[levels] = how many of its items are cut, listed ascending in cut[first item of
 // the chunk ...]. The row (stride entries) and that part of `cut` belong to this chunk
-// alone. `ranges` holds bs_item_range per item (computed by a vectorised kernel), or is
-// null: then every item takes the loop form, bs_load_triangle, which scalar code runs
-// faster than the branch-free form; both give the exact range. The row is built as a
-// difference array, then prefix-summed; unsigned wrap-around in the differences is
-// harmless.
-BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL const bs_uint* ranges,
-                              BS_GLOBAL bs_uint* row, BS_GLOBAL bs_uint* cut) {
+// alone. The row is built as a difference array, then prefix-summed; unsigned
+// wrap-around in the differences is harmless.
+BS_INLINE void bs_count_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* row,
+                              BS_GLOBAL bs_uint* cut) {
   for (bs_uint k = 0; k < q->stride; ++k) row[k] = 0;
   const bs_uint begin = c * q->chunk, end = bs_chunk_end(q, c);
   bs_uint listed = 0;
   for (bs_uint item = begin; item < end; ++item) {
-    const bs_uint r = ranges ? ranges[item] : BS_RANGE_EXACT;
-    if (r == 0) continue;
-    bs_int lo = (bs_int)(r >> 8), count = (bs_int)(r & 255u);
-    if (count == (bs_int)BS_RANGE_EXACT) {
-      const bs_tri t = bs_load_triangle(q, item);
-      if (t.hi < t.lo) continue;
-      lo = t.lo;
-      count = t.hi - t.lo + 1;
-    }
-    row[lo] += 1;
-    row[lo + count] -= 1;
+    const bs_tri t = bs_item_levels(q, item);
+    if (t.hi < t.lo) continue;
+    row[t.lo] += 1;
+    row[t.hi + 1] -= 1;
     cut[begin + listed++] = item;
   }
   bs_uint running = 0;
@@ -325,25 +338,17 @@ BS_INLINE bs_uint bs_scan_level(bs_uint k, bs_uint chunks, bs_uint stride,
   return running;
 }
 
-// Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2, `cut`
-// and `ranges` (may be null) as pass 1 had them; level_offsets[k] is where level k
-// starts in `out`.
-BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL const bs_uint* ranges,
-                              BS_GLOBAL bs_uint* cursor, BS_GLOBAL const bs_uint* cut,
+// Pass 3: writes chunk c's segments. `cursor` is the chunk's row after pass 2, `cut` as
+// pass 1 left it; level_offsets[k] is where level k starts in `out`.
+BS_INLINE void bs_write_chunk(const bs_query* q, bs_uint c, BS_GLOBAL bs_uint* cursor,
+                              BS_GLOBAL const bs_uint* cut,
                               BS_GLOBAL const bs_uint* level_offsets,
                               BS_GLOBAL bs_segment* out) {
   for (bs_uint k = 0; k < q->levels; ++k) cursor[k] += level_offsets[k];
   const bs_uint begin = c * q->chunk, listed = cursor[q->levels];
   for (bs_uint j = 0; j < listed; ++j) {
-    const bs_uint item = cut[begin + j];
-    bs_tri t = bs_load_corners(q, item);
-    const bs_uint r = ranges ? ranges[item] : BS_RANGE_EXACT;
-    if ((r & 255u) == BS_RANGE_EXACT) {
-      bs_find_levels(q, &t);
-    } else {
-      t.lo = (bs_int)(r >> 8);
-      t.hi = t.lo + (bs_int)(r & 255u) - 1;
-    }
+    bs_tri t = bs_load_corners(q, cut[begin + j]);
+    if (!q->bins || !bs_levels_from_bins(q, &t)) bs_find_levels(q, &t);
     for (bs_int k = t.lo; k <= t.hi; ++k) {
       const bs_uint slot = cursor[k];
       cursor[k] = slot + 1;

@@ -379,39 +379,44 @@ TEST(LevelSetsEdgeCases, EmptyQueries) {
 TEST(LevelSetsEdgeCases, SubsetIsTheFilteredFullResultInAnyOrder) {
   std::string why;
   const LevelSetEngine* cl = opencl_engine(&why);
+  const auto tbb = make_tbb_level_sets();
+  std::vector<const LevelSetEngine*> engines = {tbb.get()};
+  if (cl) engines.push_back(cl);
   const Mesh m = uv_sphere(80, 160);
   std::vector<float> field(m.vertex_count());
   for (uint32_t v = 0; v < m.vertex_count(); ++v) field[v] = m.positions[v].x() + 2.0f;
   const LevelSpacing sp{1.05f, 0.1f, 19};
   const LevelSets full = reference_level_sets(LevelSetQuery::isolines(m, field, sp));
-  std::vector<uint32_t> subset;
-  for (uint32_t t = 0; t < m.triangle_count(); ++t)
-    if (m.positions[m.triangles[t][0]].z() > 0.2f) subset.push_back(t);
-  std::vector<uint32_t> shuffled = subset;
-  std::reverse(shuffled.begin(), shuffled.end());
-  shuffled.insert(shuffled.end(), subset.begin(), subset.begin() + 100);  // repeats
-  std::vector<bool> in(m.triangle_count(), false);
-  for (uint32_t t : subset) in[t] = true;
-  size_t kept = 0;
-  for (const LevelSegment& s : full.segments) kept += in[s.triangle];
-  ASSERT_GT(kept, 0u);
-  ASSERT_LT(kept, full.segments.size());
-  const auto tbb = make_tbb_level_sets();
-  std::vector<const LevelSetEngine*> engines = {tbb.get()};
-  if (cl) engines.push_back(cl);
-  for (const auto& tris : {subset, shuffled}) {
-    const LevelSetQuery q = LevelSetQuery::isolines(m, field, sp, tris);
-    std::vector<LevelSets> results = {reference_level_sets(q)};
-    for (const LevelSetEngine* e : engines) results.push_back(e->compute(q));
-    for (const LevelSets& r : results) {
-      ASSERT_EQ(r.segments.size(), kept);
-      size_t j = 0;
-      for (const LevelSegment& s : full.segments) {
-        if (!in[s.triangle]) continue;
-        const LevelSegment& g = r.segments[j++];
-        EXPECT_EQ(g.triangle, s.triangle);
-        EXPECT_EQ(g.level, s.level);
-        EXPECT_EQ(g.edge_a, s.edge_a);
+  // A large subset (OpenCL bins the vertices) and a small one (it searches per triangle).
+  for (const float above : {0.2f, 0.9f}) {
+    std::vector<uint32_t> subset;
+    for (uint32_t t = 0; t < m.triangle_count(); ++t)
+      if (m.positions[m.triangles[t][0]].z() > above) subset.push_back(t);
+    EXPECT_EQ(plan_level_sets(LevelSetQuery::isolines(m, field, sp, subset)).use_bins,
+              above < 0.5f);
+    std::vector<uint32_t> shuffled = subset;
+    std::reverse(shuffled.begin(), shuffled.end());
+    shuffled.insert(shuffled.end(), subset.begin(), subset.begin() + 10);  // repeats
+    std::vector<bool> in(m.triangle_count(), false);
+    for (uint32_t t : subset) in[t] = true;
+    size_t kept = 0;
+    for (const LevelSegment& s : full.segments) kept += in[s.triangle];
+    ASSERT_GT(kept, 0u);
+    ASSERT_LT(kept, full.segments.size());
+    for (const auto& tris : {subset, shuffled}) {
+      const LevelSetQuery q = LevelSetQuery::isolines(m, field, sp, tris);
+      std::vector<LevelSets> results = {reference_level_sets(q)};
+      for (const LevelSetEngine* e : engines) results.push_back(e->compute(q));
+      for (const LevelSets& r : results) {
+        ASSERT_EQ(r.segments.size(), kept);
+        size_t j = 0;
+        for (const LevelSegment& s : full.segments) {
+          if (!in[s.triangle]) continue;
+          const LevelSegment& g = r.segments[j++];
+          EXPECT_EQ(g.triangle, s.triangle);
+          EXPECT_EQ(g.level, s.level);
+          EXPECT_EQ(g.edge_a, s.edge_a);
+        }
       }
     }
   }
