@@ -22,11 +22,10 @@
 // count, step <= 0, more than 2^24 levels, subset index out of range) throw
 // std::invalid_argument; see host/level_set_plan.h.
 //
-// Speed (bench/bench_level_sets.cpp, 2 cores, PoCL 3.1; a 5M-triangle sphere): 200
-// planes about 55-60 ms on either backend, 50 isolines about 26 ms (TBB) / 34 ms
-// (OpenCL); the single-thread reference 150 / 105 ms. PoCL's worker threads must be
-// woken for every kernel, so the OpenCL backend loses more than TBB when other
-// processes compete for the cores.
+// Speed (bench/bench_level_sets.cpp, medians, 2 cores, PoCL 3.1; 5M-triangle sphere):
+// 100 / 200 planes 28 / 50 ms on OpenCL, 36 / 63 ms on TBB, 129 / 165 ms reference;
+// 50 isolines 21 / 23 / 113 ms. PoCL's worker threads are woken for every kernel, so
+// the OpenCL backend loses more than TBB when other processes compete for the cores.
 #pragma once
 
 #include "core/level_sets.h"
