@@ -27,8 +27,8 @@
 // at least about half the mesh (LevelSetPlan::use_bins); otherwise, and always in the
 // scalar TBB twin, each triangle searches its own levels.
 //
-// Passes, no atomics: [bins (per vertex)], count (each chunk of
-// consecutive items builds its per-level histogram row and lists its cut items), scan
+// Passes, no atomics: [bins (per vertex)], count (each chunk of consecutive items
+// builds its per-level histogram row and lists its cut items), scan
 // (each level scans its column over the chunks, giving each chunk's first slot inside
 // the level), write (each chunk writes the segments of its listed items; within a
 // level, chunks and items are in ascending order, so the output is grouped by level
@@ -40,7 +40,9 @@
 #ifdef __OPENCL_VERSION__
 #pragma OPENCL FP_CONTRACT OFF
 #define BS_GLOBAL __global
-// PoCL runs un-inlined helper calls per work-item slowly: force inlining everywhere.
+// PoCL runs un-inlined helper calls per work-item slowly, and it compiles with
+// -Dinline= (C99 inline semantics), so `inline` alone does nothing: force inlining.
+// (Checked: the compiled kernels in the PoCL cache contain no call instructions.)
 #define BS_INLINE static inline __attribute__((always_inline))
 #define BS_FLT_MAX FLT_MAX
 typedef uint bs_uint;
