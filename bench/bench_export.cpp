@@ -21,6 +21,7 @@
 #include "export/preview_svg.h"
 #include "export/skin_weights.h"
 #include "export/vertex_clustering.h"
+#include "tests/export/synthetic_rig.h"
 
 #include <benchmark/benchmark.h>
 
@@ -45,18 +46,7 @@ const SyntheticBody& body(uint32_t triangles) {
   return *slot;
 }
 
-RigInput rig_of(const SyntheticBody& b) {
-  RigInput rig;
-  rig.mesh = &b.mesh;
-  rig.joints = b.joints;
-  rig.vertex_part = b.vertex_part;
-  rig.up = b.up;
-  rig.forward = b.forward;
-  rig.declared_up = b.mesh.meta.declared_up;
-  rig.unit_meters = b.mesh.meta.unit_meters;
-  rig.unit_name = b.mesh.meta.unit_name;
-  return rig;
-}
+using testing::rig_of;
 
 const SkinWeights& skin_of(uint32_t triangles) {
   static std::map<uint32_t, SkinWeights> cache;

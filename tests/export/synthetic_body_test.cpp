@@ -8,6 +8,7 @@
 #include "export/skin_weights.h"
 
 #include "external_tools.h"
+#include "synthetic_rig.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -20,18 +21,7 @@
 namespace bodyskel {
 namespace {
 
-RigInput rig_of(const SyntheticBody& b) {
-  RigInput rig;
-  rig.mesh = &b.mesh;
-  rig.joints = b.joints;
-  rig.vertex_part = b.vertex_part;
-  rig.up = b.up;
-  rig.forward = b.forward;
-  rig.declared_up = b.mesh.meta.declared_up;
-  rig.unit_meters = b.mesh.meta.unit_meters;
-  rig.unit_name = b.mesh.meta.unit_name;
-  return rig;
-}
+using testing::rig_of;
 
 const SyntheticBody& arms_down() {
   static const SyntheticBody b = [] {
