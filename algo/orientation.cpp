@@ -1,5 +1,6 @@
 #include "algo/orientation.h"
 
+#include "algo/cross_sections.h"
 #include "core/error.h"
 
 #include <tbb/parallel_for.h>
@@ -16,15 +17,33 @@ namespace bodyskel {
 
 namespace {
 
-// Enough points to see the gross shape; dense scans are subsampled with a fixed stride.
+// Enough points to see the gross shape.
 constexpr size_t kMaxSamples = 40000;
 
+// Points spread evenly over the surface by area (about kMaxSamples), so that a densely
+// scanned patch weighs what its area does, not what its vertex count does, in the medians,
+// the spread and the symmetry grid. Deterministic: a triangle gets a point each time the
+// running area passes another quantum, placed by the R2 low-discrepancy sequence.
 std::vector<Vec3> sample_points(const Mesh& mesh) {
-  const size_t n = mesh.positions.size();
-  const size_t stride = std::max<size_t>(1, n / kMaxSamples);
+  double total = 0;
+  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) total += mesh.triangle_area(t);
+  const double quantum = total / static_cast<double>(kMaxSamples);
   std::vector<Vec3> out;
-  out.reserve(n / stride + 1);
-  for (size_t i = 0; i < n; i += stride) out.push_back(mesh.positions[i]);
+  out.reserve(kMaxSamples + mesh.triangles.size() / 64);
+  double running = 0;
+  size_t emitted = 0;
+  for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
+    const Tri& t = mesh.triangles[i];
+    running += mesh.triangle_area(i);
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    for (; static_cast<double>(emitted) * quantum < running; ++emitted) {
+      float u = std::fmod(0.5f + 0.75487766f * static_cast<float>(emitted % 4096), 1.0f);
+      float v = std::fmod(0.5f + 0.56984029f * static_cast<float>(emitted % 4096), 1.0f);
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      out.push_back(a + u * (b - a) + v * (c - a));
+    }
+  }
+  if (out.empty()) out = mesh.positions;  // all triangles degenerate
   return out;
 }
 
@@ -68,30 +87,6 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
   return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
 }
 
-// Connected pieces of the mesh restricted to vertices with `in_band`, ignoring crumbs
-// under 5 % of the band's vertices (specks, a stray fold).
-int band_pieces(const Mesh& mesh, const std::vector<uint8_t>& in_band) {
-  std::vector<uint32_t> parent(mesh.positions.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const Tri& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (in_band[a] && in_band[b]) parent[find(a)] = find(b);
-    }
-  std::vector<uint32_t> size(mesh.positions.size(), 0);
-  uint32_t total = 0;
-  for (uint32_t v = 0; v < in_band.size(); ++v)
-    if (in_band[v]) ++size[find(v)], ++total;
-  int pieces = 0;
-  for (uint32_t s : size)
-    if (s > 0 && s >= total / 20) ++pieces;
-  return pieces;
-}
-
 // Centre of the cross-section curve at height h (length-weighted mean of the slice
 // segments' midpoints). Works on low-poly meshes, where vertex bands may be empty.
 Vec3 section_centre(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float h) {
@@ -106,34 +101,45 @@ Vec3 section_centre(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& 
   return length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
 }
 
-// Pieces of the bands at both ends of axis `a` (3 % of the extent each).
-std::pair<int, int> end_pieces(const Mesh& mesh, const Aabb& box, int a) {
-  const float lo = box.lo[a], hi = box.hi[a], band = 0.03f * (hi - lo);
-  std::vector<uint8_t> low(mesh.positions.size()), high(mesh.positions.size());
-  for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    low[v] = mesh.positions[v][a] <= lo + band;
-    high[v] = mesh.positions[v][a] >= hi - band;
-  }
-  return {band_pieces(mesh, low), band_pieces(mesh, high)};
+// Cross-sections near both ends of axis `a` (3 % of the extent in): how many separate
+// regions each plane shows, not counting crumbs under a tenth of the largest. Regions,
+// not mesh pieces: shoes or clothes as separate shells, a hole, or a densely scanned
+// patch do not change what a slice through two feet shows.
+std::pair<int, int> end_sections(const Mesh& mesh, const LevelSetEngine& engine, const Aabb& box, int a) {
+  const float extent = box.hi[a] - box.lo[a];
+  const Vec3 dir = Vec3::Unit(a);
+  const LevelSpacing spacing{box.lo[a] + 0.03f * extent, 0.94f * extent, 2};
+  CrossSectionOptions options;
+  options.min_circularity = 0;  // a noisy scan's foot outline is ragged, but still a foot
+  const std::vector<PlaneSection> planes = build_cross_sections(
+      engine.compute(LevelSetQuery::slices(mesh, dir, spacing)), PlaneBasis::for_direction(dir), extent, options);
+  auto count = [](const PlaneSection& plane) {
+    float largest = 0;
+    for (const Region& r : plane.regions)
+      if (r.kept) largest = std::max(largest, r.area);
+    return static_cast<int>(std::count_if(plane.regions.begin(), plane.regions.end(),
+                                          [&](const Region& r) { return r.kept && r.area >= 0.1f * largest; }));
+  };
+  return {count(planes[0]), count(planes[1])};
 }
 
 bool two_feet_at_one_end(std::pair<int, int> ends) {
   return ends.first != ends.second && (ends.first == 2 || ends.second == 2);
 }
 
-SignedAxis detect_up(const Mesh& mesh, const std::vector<Vec3>& pts, const OrientationOptions& opt,
-                     std::string& source) {
+SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::vector<Vec3>& pts,
+                     const OrientationOptions& opt, std::string& source) {
   const Aabb box = bounds(mesh);
   const Vec3 ext = box.extent();
   std::array<int, 3> order = {0, 1, 2};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] > ext[b]; });
   int up = order[0];
-  std::pair<int, int> ends = end_pieces(mesh, box, up);
+  std::pair<int, int> ends = end_sections(mesh, engine, box, up);
   // Arm span is about the stature, so a T-pose can be as wide as tall. Then the up axis
   // is the one with two feet at one end and a head at the other (the arm span has a hand
   // at each end); failing that, the one across which the body is not mirror-symmetric.
   if (ext[order[0]] < 1.15f * ext[order[1]]) {
-    const std::pair<int, int> other = end_pieces(mesh, box, order[1]);
+    const std::pair<int, int> other = end_sections(mesh, engine, box, order[1]);
     if (two_feet_at_one_end(other) && !two_feet_at_one_end(ends)) {
       up = order[1];
       ends = other;
@@ -210,7 +216,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     frame.up = *opt.up;
     frame.up_source = "override";
   } else {
-    frame.up = detect_up(mesh, pts, opt, frame.up_source);
+    frame.up = detect_up(mesh, engine, pts, opt, frame.up_source);
   }
   const Vec3 up = frame.up.vector();
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;

@@ -67,6 +67,10 @@ struct Mesh {
 
   uint32_t vertex_count() const { return static_cast<uint32_t>(positions.size()); }
   uint32_t triangle_count() const { return static_cast<uint32_t>(triangles.size()); }
+  double triangle_area(uint32_t t) const {
+    const Vec3& a = positions[triangles[t][0]];
+    return 0.5 * static_cast<double>((positions[triangles[t][1]] - a).cross(positions[triangles[t][2]] - a).norm());
+  }
   // Raw float view (x0 y0 z0 x1 ...), e.g. for zero-copy OpenCL buffers.
   const float* position_data() const { return positions.empty() ? nullptr : positions[0].data(); }
   const uint32_t* index_data() const { return triangles.empty() ? nullptr : triangles[0].data(); }

@@ -21,11 +21,7 @@ double surface_area(const Mesh& mesh) {
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, mesh.triangles.size()), 0.0,
       [&](const tbb::blocked_range<size_t>& r, double acc) {
-        for (size_t t = r.begin(); t != r.end(); ++t) {
-          const Tri& f = mesh.triangles[t];
-          const Vec3& a = mesh.positions[f[0]];
-          acc += 0.5 * (mesh.positions[f[1]] - a).cross(mesh.positions[f[2]] - a).norm();
-        }
+        for (size_t t = r.begin(); t != r.end(); ++t) acc += mesh.triangle_area(static_cast<uint32_t>(t));
         return acc;
       },
       std::plus<>());
