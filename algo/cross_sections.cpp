@@ -72,10 +72,27 @@ struct OpenChain {
   std::vector<uint32_t> triangles;
 };
 
+float chain_length(const std::vector<Vec2>& points) {
+  float length = 0;
+  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  return length;
+}
+
+void close_chain(OpenChain& chain, std::vector<Loop>& out) {
+  if (chain.points.size() < 3) return;
+  Loop loop;
+  loop.points = std::move(chain.points);
+  loop.triangles = std::move(chain.triangles);
+  loop.gap_closed = true;
+  out.push_back(std::move(loop));
+}
+
 // Joins open chains end to end, nearest gap first, while the gap is under max_gap; a
-// chain whose nearest partner is its own start is closed. Chains left open are dropped:
-// an open sheet (a skirt's hem, a cape) has no inside.
-void close_gaps(std::vector<OpenChain> chains, float max_gap, std::vector<Loop>& out) {
+// chain whose nearest partner is its own start is closed. A chain left open whose ends are
+// within max_hole of each other and within a quarter of its length is closed too (a wide
+// hole in a big section). Other chains left open are dropped: an open sheet (a skirt's
+// hem, a cape) has no inside.
+void close_gaps(std::vector<OpenChain> chains, float max_gap, float max_hole, std::vector<Loop>& out) {
   while (!chains.empty()) {
     // Find the best join from the end of chain i to the start of chain j (j may be i).
     float best = max_gap;
@@ -91,13 +108,9 @@ void close_gaps(std::vector<OpenChain> chains, float max_gap, std::vector<Loop>&
           if (r < best) best = r, bi = i, bj = j, reverse_j = true;
         }
       }
-    if (bi == SIZE_MAX) return;
+    if (bi == SIZE_MAX) break;
     if (bi == bj) {
-      Loop loop;
-      loop.points = std::move(chains[bi].points);
-      loop.triangles = std::move(chains[bi].triangles);
-      loop.gap_closed = true;
-      if (loop.points.size() >= 3) out.push_back(std::move(loop));
+      close_chain(chains[bi], out);
       chains.erase(chains.begin() + static_cast<long>(bi));
       continue;
     }
@@ -107,6 +120,10 @@ void close_gaps(std::vector<OpenChain> chains, float max_gap, std::vector<Loop>&
     a.points.insert(a.points.end(), b.points.begin(), b.points.end());
     a.triangles.insert(a.triangles.end(), b.triangles.begin(), b.triangles.end());
     chains.erase(chains.begin() + static_cast<long>(bj));
+  }
+  for (OpenChain& chain : chains) {
+    const float gap = (chain.points.back() - chain.points.front()).norm();
+    if (gap <= max_hole && gap <= 0.25f * chain_length(chain.points)) close_chain(chain, out);
   }
 }
 
@@ -168,8 +185,9 @@ int PlaneSection::kept_regions() const {
 
 PlaneBasis PlaneBasis::for_direction(const Vec3& dir) {
   const Vec3 d = dir.normalized();
-  // Keep canonical axes where they fit: z slices map to (x, y), x slices to (y, z).
-  const Vec3 hint = std::abs(d.z()) > 0.9f ? Vec3::UnitX() : Vec3::UnitY();
+  // Keep canonical axes where they fit: z slices map to (x, y), x slices to (y, z), and
+  // any other direction (y slices) gets x as its first axis.
+  const Vec3 hint = std::abs(d.z()) > 0.9f || std::abs(d.x()) < 0.9f ? Vec3::UnitX() : Vec3::UnitY();
   PlaneBasis b;
   b.e1 = (hint - hint.dot(d) * d).normalized();
   b.e2 = d.cross(b.e1);
@@ -210,7 +228,7 @@ std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const Plan
         open.push_back({std::move(pts), line.triangles});
       }
     }
-    close_gaps(std::move(open), opt.max_gap * scale, plane.loops);
+    close_gaps(std::move(open), opt.max_gap * scale, opt.max_hole * scale, plane.loops);
     for (Loop& loop : plane.loops) compute_metrics(loop);
     build_regions(plane, scale, opt);
   });
@@ -218,6 +236,14 @@ std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const Plan
 }
 
 namespace {
+
+bool regions_overlap(const PlaneSection& pa, const Region& a, const PlaneSection& pb, const Region& b) {
+  if (!boxes_overlap(a.lo, a.hi, b.lo, b.hi)) return false;
+  for (uint32_t la : a.loops)
+    for (uint32_t lb : b.loops)
+      if (loops_overlap(pa.loops[la], pb.loops[lb])) return true;
+  return false;
+}
 
 // A region of plane k-1 that no region of plane k overlaps, but whose centre lies in the
 // box of one of them, was swallowed by it (its loops ran into a hole the gap closing could
@@ -255,9 +281,10 @@ uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
   return c;
 }
 
-Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
+Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes) {
   Sweep sweep;
   sweep.region_component.resize(planes.size());
+  std::vector<uint32_t> last_plane;  // per component: the last plane with a region of it
   for (size_t k = 0; k < planes.size(); ++k) {
     const PlaneSection& plane = planes[k];
     sweep.region_component[k].assign(plane.regions.size(), UINT32_MAX);
@@ -265,17 +292,15 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
       const Region& region = plane.regions[j];
       if (!region.kept) continue;
       std::vector<uint32_t> linked;
-      if (k > 0) {
-        const PlaneSection& below = planes[k - 1];
+      // Plane k-1, then planes further down for components last seen there.
+      for (size_t d = 1; d <= std::min<size_t>(k, bridged_planes + 1); ++d) {
+        const PlaneSection& below = planes[k - d];
         for (size_t i = 0; i < below.regions.size(); ++i) {
-          const uint32_t c = sweep.region_component[k - 1][i];
-          if (c == UINT32_MAX || !boxes_overlap(region.lo, region.hi, below.regions[i].lo, below.regions[i].hi))
-            continue;
-          bool overlap = false;
-          for (uint32_t a : region.loops)
-            for (uint32_t b : below.regions[i].loops)
-              overlap = overlap || loops_overlap(plane.loops[a], below.loops[b]);
-          if (overlap) linked.push_back(sweep.owner(c, static_cast<uint32_t>(k)));
+          const uint32_t c = sweep.region_component[k - d][i];
+          if (c == UINT32_MAX) continue;
+          const uint32_t alive = sweep.owner(c, static_cast<uint32_t>(k));
+          if (d > 1 && last_plane[alive] != k - d) continue;
+          if (regions_overlap(plane, region, below, below.regions[i])) linked.push_back(alive);
         }
       }
       std::sort(linked.begin(), linked.end());
@@ -287,6 +312,7 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
         born.birth_plane = static_cast<uint32_t>(k);
         born.birth_centroid = region.centroid;
         sweep.components.push_back(born);
+        last_plane.push_back(static_cast<uint32_t>(k));
       } else {
         comp = *std::max_element(linked.begin(), linked.end(), [&](uint32_t a, uint32_t b) {
           return sweep.components[a].volume < sweep.components[b].volume;
@@ -299,6 +325,7 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing) {
           }
       }
       sweep.region_component[k][j] = comp;
+      last_plane[comp] = static_cast<uint32_t>(k);
       sweep.components[comp].volume += static_cast<double>(region.area) * spacing;
       sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, region.area);
     }

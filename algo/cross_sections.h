@@ -40,6 +40,10 @@ struct CrossSectionOptions {
   // Open chains are joined or closed when the gap is under this fraction of stature
   // (holes in scans are a few centimetres at most).
   float max_gap = 0.04f;
+  // A chain still open after that is closed on itself when its ends are within this
+  // fraction of stature and within a quarter of its length: the trunk's section across a
+  // hole wider than max_gap (scan holes at an armpit reach 7-9 % of stature).
+  float max_hole = 0.10f;
   // Drop loops that contain other loops instead of merging them (see above).
   bool inner = false;
   // In inner mode, a loop is an outer shell when the loops inside it cover at least this
@@ -111,7 +115,10 @@ struct Sweep {
 // Tracks kept regions from the first plane to the last. Regions of consecutive planes are
 // linked when they overlap. A region linked to no earlier region starts a component; one
 // linked to several merges them into the one with the largest volume so far.
-Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing);
+// `bridged_planes`: a component whose section vanished on up to this many planes (a plane
+// through a hole too wide for the gap closing) continues in a later region overlapping
+// its last one instead of ending there (default 0: no bridging).
+Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes = 0);
 
 // True when point q is inside the closed polygon (even-odd rule).
 bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& q);

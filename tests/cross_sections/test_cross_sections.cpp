@@ -212,15 +212,22 @@ TEST(CrossSections, ChainsSplitByTwoHolesAreJoined) {
   EXPECT_EQ(planes[0].loops[0].points.size(), planes[0].loops[0].triangles.size() + 2);
 }
 
-TEST(CrossSections, WideHoleLeavesNoLoop) {
-  // 8 segments missing: a gap of 2 r sin(pi/8) = 0.077 > max_gap 0.04.
+TEST(CrossSections, WideHoleClosesOnlyUnderMaxHole) {
+  // 8 segments missing: a gap of 2 r sin(pi/8) = 0.077 > max_gap 0.04, but under max_hole
+  // 0.10 and a quarter of the chain's length (0.55): the chain is closed on itself.
   const TubeMesh tube = cylinder(0.1f, 1.0f, 64, 10, false);
   const Mesh mesh = without_triangles(tube.mesh, band_triangles(tube, 3, 10, 18));
   const auto planes = slice_z(mesh, {0.35f, 0.1f, 2}, 1.0f);
-  EXPECT_TRUE(planes[0].loops.empty());    // through the hole
-  EXPECT_EQ(planes[1].loops.size(), 1u);   // above it
+  ASSERT_EQ(planes[0].loops.size(), 1u);  // through the hole
+  EXPECT_TRUE(planes[0].loops[0].gap_closed);
+  EXPECT_NEAR(planes[0].loops[0].area, 0.0314f, 0.002f);  // the circle less a sliver
+  EXPECT_EQ(planes[1].loops.size(), 1u);  // above it
+  CrossSectionOptions narrow;
+  narrow.max_hole = 0.05f;
+  EXPECT_TRUE(slice_z(mesh, {0.35f, 0.1f, 1}, 1.0f, narrow)[0].loops.empty());
   CrossSectionOptions wide;
   wide.max_gap = 0.1f;
+  wide.max_hole = 0;
   EXPECT_EQ(slice_z(mesh, {0.35f, 0.1f, 1}, 1.0f, wide)[0].loops.size(), 1u);
 }
 
@@ -290,7 +297,8 @@ TEST(PlaneBasis, IsRightHandedAndKeepsCanonicalAxes) {
   EXPECT_TRUE(z.e2.isApprox(Vec3::UnitY()));
   const PlaneBasis x = PlaneBasis::for_direction(-Vec3::UnitX());
   EXPECT_TRUE(x.e1.isApprox(Vec3::UnitY()));
-  for (const Vec3& d : {Vec3(1, 2, 3), Vec3(-1, 0, 0.1f), Vec3(0, 0, -5)}) {
+  // Every axis direction too: y slices once got a zero first axis.
+  for (const Vec3& d : {Vec3(1, 2, 3), Vec3(-1, 0, 0.1f), Vec3(0, 0, -5), Vec3(0, 1, 0), Vec3(0, -2, 0), Vec3(1, 0, 0)}) {
     const PlaneBasis b = PlaneBasis::for_direction(d);
     EXPECT_NEAR(b.e1.norm(), 1, 1e-6);
     EXPECT_NEAR(b.e2.norm(), 1, 1e-6);
