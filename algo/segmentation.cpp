@@ -53,7 +53,9 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
   run.spacing.count = count;
   const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, dir, run.spacing));
   run.planes = build_cross_sections(sets, PlaneBasis::for_direction(dir), scale, opt);
-  run.sweep = sweep_components(run.planes, run.spacing.step);
+  // Holes as wide as the gap closing bridges within a plane are bridged across planes too.
+  const auto bridged = static_cast<uint32_t>(opt.max_gap * scale / run.spacing.step);
+  run.sweep = sweep_components(run.planes, run.spacing.step, bridged);
   return run;
 }
 
@@ -68,6 +70,37 @@ struct VerticalReading {
   bool garment_possible = false;
   bool crotch_ok() const { return problem.empty(); }
 };
+
+// True when, on plane k where legs a and b first share a component, their region is an
+// outer loop around at least two loops of a leg's size (half the smaller leg's cross-section
+// on the plane below): a skirt or coat hanging around the legs, not the crotch.
+bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
+  if (k == 0 || k == kNone) return false;
+  const auto area_of = [&](uint32_t plane, uint32_t comp) {
+    float area = 0;
+    for (size_t j = 0; j < run.planes[plane].regions.size(); ++j) {
+      const uint32_t c = run.sweep.region_component[plane][j];
+      if (c != kNone && run.sweep.owner(c, plane) == run.sweep.owner(comp, plane))
+        area += run.planes[plane].regions[j].area;
+    }
+    return area;
+  };
+  const float leg_area = 0.5f * std::min(area_of(k - 1, a), area_of(k - 1, b));
+  const PlaneSection& plane = run.planes[k];
+  for (size_t j = 0; j < plane.regions.size(); ++j) {
+    const uint32_t c = run.sweep.region_component[k][j];
+    if (c == kNone || run.sweep.owner(c, k) != run.sweep.owner(a, k)) continue;
+    const Region& region = plane.regions[j];
+    const Loop& outer = plane.loops[region.loops[0]];
+    int inside = 0;
+    for (size_t i = 1; i < region.loops.size(); ++i) {
+      const Loop& loop = plane.loops[region.loops[i]];
+      inside += loop.area > leg_area && point_in_polygon(outer.points, loop.centroid);
+    }
+    if (inside >= 2) return true;
+  }
+  return false;
+}
 
 VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
   VerticalReading r;
@@ -104,6 +137,14 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
                 " % of the stature, outside the plausible " +
                 std::to_string(static_cast<int>(std::lround(100 * opt.min_crotch))) + "-" +
                 std::to_string(static_cast<int>(std::lround(100 * opt.max_crotch))) + " %";
+    r.garment_possible = true;
+    return r;
+  }
+  // Legs that meet as two loops inside a third (a skirt or coat hanging around them) have
+  // not met at the crotch but at the garment's hem.
+  if (legs_enclosed(run, r.crotch_plane, a, b)) {
+    r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
+                " % of the stature inside an enclosing shell";
     r.garment_possible = true;
     return r;
   }
@@ -312,10 +353,10 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
     seg.armpit_z[side] = boundary->z_lo;
   }
 
-  // Part of every kept region.
+  // Part of every kept region. Specks are gone before segmentation (algo/specks.h), so a
+  // component the sweep did not link to the legs is still body (a head above a shoulder
+  // level torn by holes and clothing seams): torso unless it is a leg or an arm.
   const auto& comps = run.sweep.components;
-  uint32_t body = kNone;  // the component everything of the body ends up in
-  if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
   std::vector<std::vector<uint8_t>> region_part(n);
   for (uint32_t k = 0; k < n; ++k) {
     const PlaneSection& plane = run.planes[k];
@@ -324,7 +365,6 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
       const uint32_t c = run.sweep.region_component[k][j];
       if (c == kNone) continue;
       const uint32_t owner = run.sweep.owner(c, k);
-      if (body != kNone && run.sweep.owner(c, n - 1) != body) continue;  // a separate object
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
         if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))

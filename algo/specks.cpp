@@ -4,16 +4,38 @@
 
 namespace bodyskel {
 
+namespace {
+
+bool overlaps(const Aabb& a, const Aabb& b) {
+  return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
+}
+
+}  // namespace
+
 BodyPieces drop_specks(const Mesh& mesh, float relative_size) {
   const Components comps = connected_components(mesh);
   std::vector<Aabb> box(comps.count);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
-  float largest = 0;
-  for (const Aabb& b : box) largest = std::max(largest, b.diagonal());
-  std::vector<uint8_t> keep(comps.count);
-  for (uint32_t c = 0; c < comps.count; ++c) keep[c] = box[c].diagonal() >= relative_size * largest;
-
   BodyPieces out;
+  if (comps.count == 0) return out;
+  uint32_t largest = 0;
+  for (uint32_t c = 1; c < comps.count; ++c)
+    if (box[c].diagonal() > box[largest].diagonal()) largest = c;
+  const float piece_size = relative_size * box[largest].diagonal();
+  Aabb body = box[largest];
+  std::vector<uint8_t> in_body(comps.count, 0);
+  in_body[largest] = 1;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (uint32_t c = 0; c < comps.count; ++c)
+      if (!in_body[c] && box[c].diagonal() >= piece_size && overlaps(body, box[c])) {
+        body.extend(box[c].lo), body.extend(box[c].hi);
+        in_body[c] = grew = true;
+      }
+  }
+  std::vector<uint8_t> keep(comps.count);
+  for (uint32_t c = 0; c < comps.count; ++c) keep[c] = box[c].diagonal() >= relative_size * body.diagonal();
+
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
   if (out.dropped_pieces == 0) return out;
   out.mesh.meta = mesh.meta;

@@ -20,8 +20,10 @@ struct BodyPieces {
 };
 
 // Keeps the connected pieces whose bounding-box diagonal is at least `relative_size` times
-// that of the largest piece. Default 0.05: a hand-sized piece of a 1.8 m body (9 cm) is
-// kept (shoes, hair, a glove as separate shells); crumbs are not.
+// that of the body's box: the largest piece's box grown by every piece of at least that
+// size relative to the largest piece whose box overlaps it (clothes as separate shells,
+// where the largest piece may be only the trousers). Default 0.05: a hand-sized piece of a
+// 1.8 m body (9 cm) is kept (shoes, hair, a glove as separate shells); crumbs are not.
 BodyPieces drop_specks(const Mesh& mesh, float relative_size = 0.05f);
 
 }  // namespace bodyskel
