@@ -168,6 +168,10 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, fl
   return j;
 }
 
+// How far from the mirror plane (fraction of stature) a cross-section's centre may lie and
+// still be the neck's: a head tilted sideways stays well within it, a shoulder does not.
+constexpr float kNeckOffCentre = 0.06f;
+
 // The neck (paper 3.3.1 (3)): the thinnest horizontal cross-section of the torso above
 // the armpits and below the head (geodesic isolines from the head top run across a flat
 // or hair-covered head instead of down it, so the horizontal slices are the steadier
@@ -175,19 +179,29 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, fl
 Vec3 neck_from_slices(const Segmentation& seg, float head_top_z, float stature) {
   const float lo = std::max(seg.armpit_z[kLeft], seg.armpit_z[kRight]) + 0.02f * stature;
   const float hi = head_top_z - 0.06f * stature;
-  size_t best = SIZE_MAX;
+  // On each plane the largest region centred near the mirror plane: the neck, not a piece
+  // of a shoulder or a T-pose arm that a hole or a clothing seam cut off there.
+  const auto central = [&](size_t i) -> std::optional<size_t> {
+    const SlicePlaneStats& p = seg.profile[i];
+    for (size_t r = 0; r < p.region_areas.size(); ++r)
+      if (std::abs(p.region_centroids[r].x()) <= kNeckOffCentre * stature) return r;
+    return std::nullopt;
+  };
+  size_t best = SIZE_MAX, best_region = 0;
+  float best_area = 0;
   for (size_t k = 1; k + 1 < seg.profile.size(); ++k) {
-    const SlicePlaneStats& p = seg.profile[k];
-    if (p.height < lo || p.height > hi || p.region_areas.empty()) continue;
+    const float height = seg.profile[k].height;
+    const std::optional<size_t> a = central(k - 1), b = central(k), c = central(k + 1);
+    if (height < lo || height > hi || !a || !b || !c) continue;
     // Median of three planes, so one ragged slice is no minimum.
-    auto area = [&](size_t i) { return seg.profile[i].region_areas.empty() ? 0.0f : seg.profile[i].region_areas[0]; };
-    const float a = area(k - 1), b = area(k), c = area(k + 1);
-    const float m = std::max(std::min(a, b), std::min(std::max(a, b), c));
-    if (best == SIZE_MAX || m < area(best)) best = k;
+    const float x = seg.profile[k - 1].region_areas[*a], y = seg.profile[k].region_areas[*b],
+                z = seg.profile[k + 1].region_areas[*c];
+    const float m = std::max(std::min(x, y), std::min(std::max(x, y), z));
+    if (best == SIZE_MAX || m < best_area) best = k, best_region = *b, best_area = m;
   }
   if (best == SIZE_MAX) throw NotHumanoidError("joints", "no cross-section between the armpits and the head top");
   const SlicePlaneStats& p = seg.profile[best];
-  return Vec3(p.region_centroids[0].x(), p.region_centroids[0].y(), p.height);
+  return Vec3(p.region_centroids[best_region].x(), p.region_centroids[best_region].y(), p.height);
 }
 
 // The chain a joint may slide along in the refinement.
