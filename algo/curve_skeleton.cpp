@@ -145,21 +145,27 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segment
   return out;
 }
 
-uint32_t nearest_node(const PartSkeleton& s, const Vec3& p) {
+uint32_t nearest_axis_node(const PartSkeleton& s, const Vec3& p) {
   uint32_t best = 0;
-  for (uint32_t i = 1; i < s.nodes.size(); ++i)
+  for (uint32_t i = 1; i < s.axis_count(); ++i)
     if ((s.nodes[i].position - p).squaredNorm() < (s.nodes[best].position - p).squaredNorm()) best = i;
   return best;
 }
 
 }  // namespace
 
+size_t PartSkeleton::axis_count() const {
+  for (size_t n = nodes.size(); n > 0; --n)
+    if (nodes[n - 1].closed) return n;
+  return nodes.size();
+}
+
 std::vector<std::vector<Vec3>> CurveSkeleton::polylines() const {
   std::vector<std::vector<Vec3>> out;
   const PartSkeleton& torso = parts[static_cast<int>(Part::Torso)];
   for (int p = 0; p < kPartCount; ++p) {
     std::vector<Vec3> line;
-    for (const SkeletonNode& n : parts[p].nodes) line.push_back(n.position);
+    for (size_t i = 0; i < parts[p].axis_count(); ++i) line.push_back(parts[p].nodes[i].position);
     if (p != static_cast<int>(Part::Torso) && !torso.nodes.empty() && !line.empty())
       line.push_back(torso.nodes[attach[p]].position);
     if (line.size() > 1) out.push_back(std::move(line));
@@ -188,7 +194,8 @@ CurveSkeleton extract_curve_skeleton(const Mesh& mesh, const Segmentation& seg, 
     const PartSkeleton& limb = sk.parts[p];
     const bool leg = p == static_cast<int>(Part::LeftLeg) || p == static_cast<int>(Part::RightLeg);
     // Legs hang from the bottom of the torso; arms from the torso node nearest their root.
-    sk.attach[p] = leg ? static_cast<uint32_t>(torso.nodes.size() - 1) : nearest_node(torso, limb.nodes.back().position);
+    sk.attach[p] = leg ? static_cast<uint32_t>(torso.axis_count() - 1)
+                       : nearest_axis_node(torso, limb.nodes[limb.axis_count() - 1].position);
   }
   return sk;
 }

@@ -47,15 +47,21 @@ struct PartSkeleton {
   uint32_t source = 0;              // end point vertex
   float max_distance = 0;           // G_max
   std::vector<SkeletonNode> nodes;  // ordered from the end point inward
+  // nodes[0, axis_count()) are the part's axis: up to the last isoline that closes into a
+  // ring. The nodes after it are the root cap, isolines the part boundary cuts open where
+  // the limb meets the torso (or the torso meets the legs): they tell the joints where the
+  // root is, but their centroids lie off the axis, some outside the surface. All nodes
+  // when no isoline closes.
+  size_t axis_count() const;
 };
 
 struct CurveSkeleton {
   std::array<PartSkeleton, kPartCount> parts;
-  // For each limb, the torso node it hangs from (arms: the chest region; legs: the
-  // bottom of the torso). Unused for the torso.
+  // For each limb, the torso axis node it hangs from (arms: the chest region; legs: the
+  // bottom of the torso axis). Unused for the torso.
   std::array<uint32_t, kPartCount> attach{};
   const PartSkeleton& operator[](Part p) const { return parts[static_cast<int>(p)]; }
-  // Every part's chain plus the joins, as polylines (for OBJ and previews).
+  // Every part's axis plus the joins, as polylines (for OBJ and previews).
   std::vector<std::vector<Vec3>> polylines() const;
 };
 

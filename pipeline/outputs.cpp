@@ -50,6 +50,7 @@ void write_curve_skeleton(const std::string& dir, const ExtractResult& r) {
                        {"radius_spread", n.radius_spread}});
     parts[std::string(part_name(static_cast<Part>(p)))] = {
         {"source_vertex", part.source}, {"max_geodesic", part.max_distance}, {"nodes", nodes},
+        {"axis_nodes", part.axis_count()},
         {"attached_to_torso_node", p == 0 ? nlohmann::json(nullptr) : nlohmann::json(r.skeleton.attach[p])}};
   }
   write_json(dir + "/curve_skeleton.json", {{"parts", parts}});

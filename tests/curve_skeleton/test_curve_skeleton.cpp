@@ -302,5 +302,13 @@ TEST(CurveSkeleton, APartWithoutTrianglesIsNotHumanoid) {
   }
 }
 
+TEST(PartSkeleton, AxisEndsAtTheLastClosedIsoline) {
+  PartSkeleton part;
+  for (bool closed : {true, true, false, true, false, false}) part.nodes.push_back(SkeletonNode{.closed = closed});
+  EXPECT_EQ(part.axis_count(), 4u);  // an open isoline between closed ones (a hole) stays
+  for (SkeletonNode& n : part.nodes) n.closed = false;
+  EXPECT_EQ(part.axis_count(), part.nodes.size());  // no ring at all: every node
+}
+
 }  // namespace
 }  // namespace bodyskel

@@ -111,7 +111,8 @@ TEST(Synthetic, CurveSkeletonNodesLieInsideNearTheBones) {
     double sum = 0;
     int nodes = 0, outside = 0;
     for (const PartSkeleton& part : r.skeleton.parts)
-      for (const SkeletonNode& node : part.nodes) {
+      for (size_t i = 0; i < part.axis_count(); ++i) {
+        const SkeletonNode& node = part.nodes[i];
         float nearest = std::numeric_limits<float>::infinity();
         for (int j = 0; j < kJointCount; ++j)
           if (const auto parent = joint_parent(static_cast<Joint>(j)))
@@ -122,10 +123,10 @@ TEST(Synthetic, CurveSkeletonNodesLieInsideNearTheBones) {
         outside += !inside.inside(node.position);
       }
     EXPECT_EQ(outside, 0) << "pose " << static_cast<int>(pose) << " seed " << seed;
-    // The curve-skeleton issue asks for under 1 % of stature; measured 2026-12-12:
-    // 0.77-0.99 % for A and arms down, 1.03-1.45 % for T-poses (cause not analysed yet).
-    // This guards the level reached.
-    EXPECT_LT(sum / nodes / r.frame.stature, pose == Pose::T ? 0.016 : 0.01)
+    // The curve-skeleton issue asks for under 1 % of stature; measured 2026-12-12 over the
+    // axis nodes: 0.70-0.88 % for A and arms down, 0.90-1.07 % for T-poses (the shoulder
+    // isolines of a T-pose arm run obliquely across it). This guards the level reached.
+    EXPECT_LT(sum / nodes / r.frame.stature, pose == Pose::T ? 0.011 : 0.01)
         << "pose " << static_cast<int>(pose) << " seed " << seed;
   });
 }
