@@ -1,6 +1,6 @@
-// Synthetic bodies from datasets_gen with exact ground truth: joint accuracy over a mixed
-// set (poses, proportions, frames, units) scored by ../shared/tools/score.py, and the part
-// labels against the generator's.
+// Synthetic bodies from datasets_gen with exact ground truth: joint accuracy over mixed
+// sets (poses, proportions, frames, units; clean and with scan artefacts) scored by
+// ../shared/tools/score.py, and the part labels against the generator's.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -20,16 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// TBB engine only in this file: the scorer runs through popen (no fork after OpenCL).
-TEST(Synthetic, MixedSetAccuracy) {
+// Generates the archive, extracts every body and scores the set with score.py; returns
+// its summary. TBB engine only in this file: the scorer runs through popen (no fork after
+// OpenCL).
+nlohmann::json score_archive(ArchiveOptions archive) {
   const fs::path root = fs::temp_directory_path() / ("bodyskel_synth_" + std::to_string(::getpid()));
-  ArchiveOptions archive;
   archive.out_dir = (root / "gt").string();
-  archive.count = 30;
-  archive.seed = 7;
-  archive.random_frame = true;  // y or z up, any yaw, m / cm / mm, offset
-  archive.gen.target_triangles = 20000;
-  archive.format = "obj";
   write_archive(archive);
   int failed = 0;
   for (const auto& dir : fs::directory_iterator(archive.out_dir)) {
@@ -49,15 +45,42 @@ TEST(Synthetic, MixedSetAccuracy) {
   const std::string cmd = "python3 " + std::string(BODYSKEL_SHARED_DIR) + "/tools/score.py --set " + archive.out_dir +
                           " " + (root / "pred").string() + " --json";
   FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
+  EXPECT_NE(pipe, nullptr);
   std::string text;
   char buf[4096];
-  while (fgets(buf, sizeof buf, pipe)) text += buf;
-  ASSERT_EQ(pclose(pipe), 0) << text;
-  const nlohmann::json summary = nlohmann::json::parse(text)["summary"];
+  while (pipe && fgets(buf, sizeof buf, pipe)) text += buf;
+  EXPECT_EQ(pipe ? pclose(pipe) : -1, 0) << text;
+  fs::remove_all(root);
+  return nlohmann::json::parse(text, nullptr, false)["summary"];
+}
+
+// 30 bodies: mixed poses and proportions, y or z up, any yaw, m / cm / mm, offset.
+ArchiveOptions mixed_set() {
+  ArchiveOptions archive;
+  archive.count = 30;
+  archive.seed = 7;
+  archive.random_frame = true;
+  archive.gen.target_triangles = 20000;
+  archive.format = "obj";
+  return archive;
+}
+
+TEST(Synthetic, MixedSetAccuracy) {
+  const nlohmann::json summary = score_archive(mixed_set());
   EXPECT_EQ(summary["scored"], 30) << summary.dump();
   EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
-  fs::remove_all(root);
+}
+
+// The same kind of set with every artefact (holes, noise, shells, skirt, specks, uneven
+// density, duplicated vertices) applied to each body with probability 1/2: the issue's
+// acceptance set. Measured 2026-12-12: 30/30, mean core 1.38 %, worst body 2.29 %.
+TEST(Synthetic, MixedSetWithArtefactsAccuracy) {
+  ArchiveOptions archive = mixed_set();
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.5f;
+  const nlohmann::json summary = score_archive(archive);
+  EXPECT_EQ(summary["scored"], 30) << summary.dump();
+  EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
 }
 
 // Two clean bodies of 30k triangles in each pose, extracted with the TBB engine.
