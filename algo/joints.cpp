@@ -2,6 +2,7 @@
 
 #include "algo/inside_test.h"
 #include "core/error.h"
+#include "core/segment.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -38,10 +39,8 @@ struct Chain {
   float arc_of(const Vec3& p) const {
     float best_d = std::numeric_limits<float>::infinity(), best_s = 0;
     for (size_t i = 0; i + 1 < size(); ++i) {
-      const Vec3 a = node(i), ab = node(i + 1) - a;
-      const float t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f) : 0.0f;
-      const float d = (a + t * ab - p).squaredNorm();
-      if (d < best_d) best_d = d, best_s = arc[i] + t * (arc[i + 1] - arc[i]);
+      const SegmentPoint s = nearest_on_segment(p, node(i), node(i + 1));
+      if (s.distance < best_d) best_d = s.distance, best_s = arc[i] + s.t * (arc[i + 1] - arc[i]);
     }
     return best_s;
   }

@@ -1,6 +1,7 @@
 #include "export/skin_weights.h"
 
 #include "core/error.h"
+#include "core/segment.h"
 #include "export/vertex_clustering.h"
 
 #include <Eigen/Geometry>
@@ -92,12 +93,6 @@ bool parts_related(uint8_t a, uint8_t b) {
   return a == b || a == torso || b == torso || a == kNoPart || b == kNoPart;
 }
 
-float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const float len2 = ab.squaredNorm();
-  const float t = len2 > 0.0f ? std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
-  return (p - (a + t * ab)).norm();
-}
 
 struct NearestBone {
   Joint head = Joint::Pelvis;
@@ -107,7 +102,7 @@ struct NearestBone {
 NearestBone nearest_bone(const Vec3& p, uint8_t part, const JointPositions& joints) {
   NearestBone best;
   for (const Bone& b : part_bones(part)) {
-    const float d = segment_distance(p, joints[b.head], joints[b.tail]);
+    const float d = nearest_on_segment(p, joints[b.head], joints[b.tail]).distance;
     if (d < best.distance) best = {b.head, d};
   }
   return best;

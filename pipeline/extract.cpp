@@ -1,6 +1,7 @@
 #include "pipeline/extract.h"
 
 #include "algo/inside_test.h"
+#include "algo/limb_flesh.h"
 #include "algo/mesh_bvh.h"
 #include "algo/specks.h"
 
@@ -83,6 +84,7 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   r.canonical_joints = joints.joints;
   for (int j = 0; j < kJointCount; ++j) r.joints.position[j] = r.frame.to_input(joints.joints.position[j]);
   r.bones_outside = joints.bones_outside;
+  follow_limb_flesh(canonical, joints.joints, r.segmentation.vertex_part);
   clock.lap("joints");
 
   if (pieces.dropped_pieces) to_input_vertices(r, pieces, mesh.vertex_count());

@@ -109,12 +109,12 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
       agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
     }
     const double fraction = static_cast<double>(agree) / static_cast<double>(counted);
-    // The segmentation issue asks for 97 %; measured 87-90 % (2026-12-12). The generator
-    // gives the deltoid to the arm and the buttocks to the leg (flesh of the nearest
-    // primitive), while the paper's cuts are planes at the armpit and the crotch, which
-    // leave both to the torso. This guards the level reached; closing the gap needs
-    // boundaries that follow the hip crease and the shoulder cap.
-    EXPECT_GE(fraction, 0.85) << "pose " << static_cast<int>(pose) << " seed " << seed;
+    // The segmentation issue asks for 97 %. The generator gives the deltoid to the arm and
+    // the buttocks to the leg (flesh of the nearest primitive); the paper's planar cuts
+    // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to the
+    // limbs' capsules: measured 2026-12-12 94-99 % (A 96-99, T 94-95, down 94-95). This
+    // guards the level reached.
+    EXPECT_GE(fraction, 0.93) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
                    std::to_string(fraction));
   });

@@ -1,0 +1,77 @@
+// follow_limb_flesh on a hand-built arm: a tube of radius 0.1 around the bone shoulder
+// (0,0,0) -> elbow (1,0,0) -> wrist (2,0,0), plus single probe vertices around its root.
+#include <gtest/gtest.h>
+
+#include "algo/limb_flesh.h"
+
+#include <cmath>
+
+namespace bodyskel {
+namespace {
+
+constexpr uint8_t kTorso = static_cast<uint8_t>(Part::Torso), kArm = static_cast<uint8_t>(Part::LeftArm),
+                  kLeg = static_cast<uint8_t>(Part::LeftLeg);
+
+struct Arm {
+  Mesh mesh;  // positions only: the pass reads no triangles
+  std::vector<uint8_t> labels;
+  JointPositions joints;
+  uint32_t add(const Vec3& p, uint8_t label) {
+    mesh.positions.push_back(p);
+    labels.push_back(label);
+    return mesh.vertex_count() - 1;
+  }
+};
+
+Arm tube_arm() {
+  Arm a;
+  for (Vec3& p : a.joints.position) p = Vec3(50, 50, 50);  // other limbs: far, no vertices
+  a.joints[Joint::LeftShoulder] = Vec3(0, 0, 0);
+  a.joints[Joint::LeftElbow] = Vec3(1, 0, 0);
+  a.joints[Joint::LeftWrist] = Vec3(2, 0, 0);
+  for (int i = 1; i < 40; ++i)
+    for (int k = 0; k < 16; ++k) {
+      const float phi = 2 * static_cast<float>(M_PI) * k / 16;
+      a.add(Vec3(0.05f * i, 0.1f * std::cos(phi), 0.1f * std::sin(phi)), kArm);
+    }
+  return a;
+}
+
+TEST(LimbFlesh, MovesTheBoundaryToTheCapsule) {
+  Arm a = tube_arm();
+  const uint32_t cap = a.add(Vec3(-0.05f, 0.1f, 0), kTorso);        // over the shoulder joint: arm flesh
+  const uint32_t chest = a.add(Vec3(-0.5f, 0, 0), kTorso);          // far from the bone
+  const uint32_t trapezius = a.add(Vec3(0.1f, 0, 0.4f), kArm);      // cut to the arm, off the capsule
+  const uint32_t forearm = a.add(Vec3(1.5f, 0.3f, 0), kArm);        // nearer the forearm bone
+  const uint32_t leg = a.add(Vec3(0.2f, 0.05f, 0), kLeg);           // another part: untouched
+  follow_limb_flesh(a.mesh, a.joints, a.labels);
+  EXPECT_EQ(a.labels[cap], kArm);
+  EXPECT_EQ(a.labels[chest], kTorso);
+  EXPECT_EQ(a.labels[trapezius], kTorso);
+  EXPECT_EQ(a.labels[forearm], kArm);
+  EXPECT_EQ(a.labels[leg], kLeg);
+  for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(a.labels[v], kArm) << v;  // the tube itself
+}
+
+TEST(LimbFlesh, RadiusFollowsTheLimbAndTheTolerance) {
+  // A probe 0.12 from the bone: inside 1.3 x 0.1, outside 1.1 x 0.1.
+  for (float tolerance : {1.3f, 1.1f}) {
+    Arm a = tube_arm();
+    const uint32_t probe = a.add(Vec3(0.2f, 0, 0.12f), kTorso);
+    LimbFleshOptions opt;
+    opt.tolerance = tolerance;
+    follow_limb_flesh(a.mesh, a.joints, a.labels, opt);
+    EXPECT_EQ(a.labels[probe], tolerance > 1.2f ? kArm : kTorso) << tolerance;
+  }
+}
+
+TEST(LimbFlesh, LimbWithoutVerticesLeavesLabelsAlone) {
+  Arm a = tube_arm();
+  for (uint8_t& l : a.labels) l = kTorso;  // no arm vertex to measure a radius from
+  const std::vector<uint8_t> before = a.labels;
+  follow_limb_flesh(a.mesh, a.joints, a.labels);
+  EXPECT_EQ(a.labels, before);
+}
+
+}  // namespace
+}  // namespace bodyskel
