@@ -77,32 +77,43 @@ std::vector<float> part_distances(const Mesh& mesh, const EdgeGraph& g, const st
   return dist;
 }
 
-SkeletonNode node_of(const Polyline& piece, float distance, uint32_t pieces) {
-  SkeletonNode node;
-  node.distance = distance;
-  node.pieces = pieces;
-  node.closed = piece.closed;
-  Vec3d sum = Vec3d::Zero();
-  for (const Vec3& p : piece.points) sum += p.cast<double>();
-  node.position = (sum / static_cast<double>(piece.points.size())).cast<float>();
-  const size_t n = piece.points.size();
-  for (size_t i = 0; i + 1 < n + (piece.closed ? 1 : 0); ++i)
-    node.perimeter += (piece.points[(i + 1) % n] - piece.points[i]).norm();
-  double s = 0, s2 = 0;
-  for (const Vec3& p : piece.points) {
-    const double r = (p - node.position).norm();
-    s += r, s2 += r * r;
-  }
-  node.radius_mean = static_cast<float>(s / n);
-  node.radius_spread = static_cast<float>(std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
-  return node;
-}
-
 float piece_length(const Polyline& p) {
   float len = 0;
   for (size_t i = 0; i + 1 < p.points.size(); ++i) len += (p.points[i + 1] - p.points[i]).norm();
   if (p.closed && p.points.size() > 1) len += (p.points.front() - p.points.back()).norm();
   return len;
+}
+
+// The node of one isoline from its main pieces: the longest piece when it is closed;
+// otherwise the open pieces at least kArcShare of its length, since a ring the part
+// boundary cuts (the torso between a T-pose's shoulder cuts, a limb's root) falls into
+// arcs, and one arc's mean lies on the surface, not on the axis. (Torso nodes of T-poses:
+// 1.8-2.6 % -> 0.8-1.6 % of stature from the bones.)
+constexpr float kArcShare = 0.25f;  // arcs of one cut ring are of a size; crumbs are not
+
+SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, uint32_t pieces) {
+  SkeletonNode node;
+  node.distance = distance;
+  node.pieces = pieces;
+  node.closed = main.size() == 1 && main[0]->closed;
+  Vec3d sum = Vec3d::Zero();
+  size_t n = 0;
+  for (const Polyline* piece : main) {
+    for (const Vec3& p : piece->points) sum += p.cast<double>();
+    n += piece->points.size();
+    node.perimeter += piece_length(*piece);
+  }
+  node.position = (sum / static_cast<double>(n)).cast<float>();
+  double s = 0, s2 = 0;
+  for (const Polyline* piece : main)
+    for (const Vec3& p : piece->points) {
+      const double r = (p - node.position).norm();
+      s += r, s2 += r * r;
+    }
+  node.radius_mean = static_cast<float>(s / static_cast<double>(n));
+  node.radius_spread = static_cast<float>(
+      std::sqrt(std::max(0.0, s2 / static_cast<double>(n) - (s / static_cast<double>(n)) * (s / static_cast<double>(n)))));
+  return node;
 }
 
 PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segmentation& seg, Part part, uint32_t source,
@@ -132,14 +143,20 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segment
   const std::vector<std::vector<Polyline>> pieces = chain_polylines(sets);
   for (uint32_t k = 0; k < spacing.count; ++k) {
     if (pieces[k].empty()) continue;
-    const Polyline* main = &pieces[k][0];
-    float best = piece_length(*main), total = 0;
+    const Polyline* longest = &pieces[k][0];
+    float best = piece_length(*longest), total = 0;
     for (const Polyline& p : pieces[k]) {
       const float len = piece_length(p);
       total += len;
-      if (len > best) best = len, main = &p;
+      if (len > best) best = len, longest = &p;
     }
-    out.nodes.push_back(node_of(*main, spacing.value(k), static_cast<uint32_t>(pieces[k].size())));
+    std::vector<const Polyline*> main = {longest};
+    if (!longest->closed) {
+      main.clear();
+      for (const Polyline& p : pieces[k])
+        if (!p.closed && piece_length(p) >= kArcShare * best) main.push_back(&p);
+    }
+    out.nodes.push_back(node_of(main, spacing.value(k), static_cast<uint32_t>(pieces[k].size())));
     out.nodes.back().total_length = total;
   }
   return out;

@@ -5,7 +5,8 @@
 // G_i = G_max * i / m (algo/level_sets.h, eq. 4); each isoline's connected pieces
 // (chained through the faces their crossings share); the node of an isoline is the mean
 // of the points of its main piece (eq. 5). The main piece is the longest one, so a
-// thumb or a skirt fold beside the limb does not bend the chain.
+// thumb or a skirt fold beside the limb does not bend the chain; when that one is open,
+// the open arcs of a ring the part boundary cut (each at least a quarter of it) together.
 //
 // Parts made of several shells (clothes over skin, a shoe apart from the leg) are
 // bridged: a shell the distance wave cannot reach over mesh edges starts from its point
@@ -31,14 +32,14 @@ struct CurveSkeletonOptions {
 };
 
 struct SkeletonNode {
-  Vec3 position = Vec3::Zero();  // centroid of the main isoline piece (canonical frame)
+  Vec3 position = Vec3::Zero();  // centroid of the main isoline piece(s) (canonical frame)
   float distance = 0;            // geodesic distance of the isoline from the end point
-  float perimeter = 0;           // length of the main piece (closed or not)
+  float perimeter = 0;           // length of the main piece(s) (closed or not)
   float total_length = 0;        // length of all pieces: the isoline's whole size, so
                                  // five finger rings do not read as one thin wrist
-  bool closed = false;           // main piece is a closed loop
+  bool closed = false;           // the main piece is one closed loop
   uint32_t pieces = 0;           // pieces of the isoline
-  // Centrality: mean and standard deviation of |point - centroid| over the main piece.
+  // Centrality: mean and standard deviation of |point - centroid| over the main piece(s).
   float radius_mean = 0, radius_spread = 0;
 };
 

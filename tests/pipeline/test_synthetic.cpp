@@ -147,9 +147,8 @@ TEST(Synthetic, CurveSkeletonNodesLieInsideNearTheBones) {
       }
     EXPECT_EQ(outside, 0) << "pose " << static_cast<int>(pose) << " seed " << seed;
     // The curve-skeleton issue asks for under 1 % of stature; measured 2026-12-12 over the
-    // axis nodes: 0.70-0.88 % for A and arms down, 0.90-1.07 % for T-poses (the shoulder
-    // isolines of a T-pose arm run obliquely across it). This guards the level reached.
-    EXPECT_LT(sum / nodes / r.frame.stature, pose == Pose::T ? 0.011 : 0.01)
+    // axis nodes: 0.69-0.87 % in every pose.
+    EXPECT_LT(sum / nodes / r.frame.stature, 0.01)
         << "pose " << static_cast<int>(pose) << " seed " << seed;
   });
 }
