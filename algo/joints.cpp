@@ -228,9 +228,10 @@ std::vector<Joint> children(Joint j) {
   return out;
 }
 
-// Paper 3.3.2: while a bone leaves the body, move one of its joints to nearby nodes of
-// its own chain (nearest first) until this bone and the moved joint's other bones are
-// inside. Returns how many joints moved; bones still outside are counted in `left`.
+// Paper 3.3.2: joints outside the body move inside first; then, while a bone leaves the
+// body, one of its joints moves to nearby nodes of its own chain (nearest first) until this
+// bone and the moved joint's other bones are inside. Returns how many joints moved; bones
+// still outside are counted in `left`.
 int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTest& inside, const JointOptions& opt,
                      float stature, int& left) {
   const float max_move = opt.max_refine_move * stature;
@@ -242,7 +243,7 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
       if (!bone_inside(inside, p, J[c], opt.bone_samples)) return false;
     return true;
   };
-  auto try_move = [&](Joint j) {
+  auto candidates_for = [&](Joint j) {
     // Candidates: the chain's nodes, and points part of the way to the nearest ones (a
     // joint placed off the chain, like a hip lifted above the crotch cut, may need only a
     // short step back toward it).
@@ -254,8 +255,11 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
     for (size_t i = 0; i < nodes; ++i)
       for (float t : {0.25f, 0.5f, 0.75f}) candidates.push_back(J[j] + t * (candidates[i] - J[j]));
     std::sort(candidates.begin(), candidates.end(), by_distance);
+    return candidates;
+  };
+  auto try_move = [&](Joint j) {
     int tried = 0;
-    for (const Vec3& c : candidates) {
+    for (const Vec3& c : candidates_for(j)) {
       if ((c - J[j]).norm() > max_move || tried++ >= opt.max_refine_steps) break;
       if (bones_ok(j, c)) {
         J[j] = c;
@@ -264,6 +268,21 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
     }
     return false;
   };
+  // A joint that is itself outside the body (a hip extrapolated past a low-poly pelvis)
+  // leaves every bone it has outside, and no move of a neighbour can fix them: first move
+  // such joints to the nearest candidate inside, bones aside.
+  for (int j = 0; j < kJointCount; ++j) {
+    const Joint joint = static_cast<Joint>(j);
+    if (joint == Joint::HeadTop || inside.inside(J[joint])) continue;
+    for (const Vec3& c : candidates_for(joint)) {
+      if ((c - J[joint]).norm() > opt.max_outside_move * stature) break;
+      if (inside.inside(c)) {
+        J[joint] = c;
+        ++moved;
+        break;
+      }
+    }
+  }
   for (int c = 0; c < kJointCount; ++c) {
     const Joint child = static_cast<Joint>(c);
     const auto parent = joint_parent(child);

@@ -14,8 +14,9 @@
 //    section lies well above the ankle joint);
 //  - elbow and knee from proportions (eq. 6, published segment ratios), taken on the
 //    chain, which follows a bent limb (3.3.1 (4));
-//  - refinement (3.3.2): a joint whose bone leaves the body moves to nearby points of its
-//    chain until none does, within max_refine_move.
+//  - refinement (3.3.2): a joint outside the body moves to its chain's nearest point
+//    inside (max_outside_move); then a joint whose bone leaves the body moves to nearby
+//    points of its chain until none does, within max_refine_move.
 // All in the canonical frame (algo/orientation.h).
 #pragma once
 
@@ -58,6 +59,10 @@ struct JointOptions {
   // ... and moves it at most this fraction of stature: a bone that needs more is left
   // where the method put it, with a warning (the surface there is likely open).
   float max_refine_move = 0.03f;
+  // A joint that lies outside the body itself (head top aside, which is on the surface by
+  // definition) first moves to the nearest point of its chain inside, up to this fraction
+  // of stature: no joint belongs outside, and its bones cannot be mended around it.
+  float max_outside_move = 0.08f;
 };
 
 struct JointResult {
