@@ -140,7 +140,7 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
     // whole rings) at the shoulder boundary.
     const float bx = seg.shoulder_boundary_x[side], out = side == kRight ? 1.0f : -1.0f;
     const float a = bx + out * 0.04f * stature, b = bx + out * 0.2f * stature;
-    j.root = fit_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx);
+    j.root = fit_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
   }
   // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.
   const Vec3 straight = j.root + opt.elbow_fraction * (j.narrow - j.root);

@@ -45,6 +45,11 @@ struct JointOptions {
   // Heights the cuts cannot see, as fractions of stature (anatomical proportions; see
   // Winter's table: shoulder 0.818 H, hip joint 0.530 H, ankle 0.039 H):
   float shoulder_above_armpit = 0.04f;  // shoulder joint above the armpit cut
+  // T-pose: the shoulder joint this far (fraction of stature) out along the arm from the
+  // lateral cut, which runs through the armpit: the humeral head's centre lies about its
+  // radius lateral of the axilla. 0.015 moved q_adventurer's shoulders from 1.5 % of
+  // stature medial of its rig's to 0.04 %, synthetic T-poses' from 3.6 to 2.1 % (2026-12-12).
+  float shoulder_outside_cut = 0.015f;
   float hip_above_crotch = 0.05f;       // hip joint above the crotch
   float pelvis_above_hips = 0.01f;      // root joint above the hips' midpoint
   float ankle_height = 0.045f;          // ankle joint above the floor
