@@ -52,6 +52,8 @@ struct ExtractResult {
   std::vector<std::vector<Vec3>> skeleton_polylines() const;  // input coordinates
 };
 
+// `mesh` must be welded (coincident vertices merged), as load_mesh returns it: the method
+// reads the body's topology from shared vertices, and triangle soup has none.
 // Throws NotHumanoidError when a stage finds the mesh is no standing humanoid.
 ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, const ExtractOptions& options = {});
 
