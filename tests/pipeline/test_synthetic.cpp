@@ -83,15 +83,17 @@ TEST(Synthetic, MixedSetWithArtefactsAccuracy) {
   EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
 }
 
-// Two clean bodies of 30k triangles in each pose, extracted with the TBB engine.
+// Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
+// `artefacts` are given.
 template <typename Check>
-void for_each_pose_body(Check check) {
+void for_each_pose_body(Check check, const Artefacts& artefacts = {}) {
   for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
     RandomBodyOptions options;
     options.pose = pose;
     for (uint64_t seed : {3u, 11u}) {
       GenOptions gen;
       gen.target_triangles = 30000;
+      gen.artefacts = artefacts;
       const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
       const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
       SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + " seed " + std::to_string(seed));
@@ -100,15 +102,20 @@ void for_each_pose_body(Check check) {
   }
 }
 
+// Fraction of the generator's labelled vertices that the pipeline labels alike.
+double label_agreement(const SyntheticBody& body, const ExtractResult& r) {
+  size_t agree = 0, counted = 0;
+  for (size_t v = 0; v < body.vertex_part.size(); ++v) {
+    if (body.vertex_part[v] == kNoPart) continue;
+    ++counted;
+    agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
+  }
+  return static_cast<double>(agree) / static_cast<double>(counted);
+}
+
 TEST(Synthetic, LabelsAgreeWithTheGenerator) {
   for_each_pose_body([](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
-    size_t agree = 0, counted = 0;
-    for (size_t v = 0; v < body.vertex_part.size(); ++v) {
-      if (body.vertex_part[v] == kNoPart) continue;
-      ++counted;
-      agree += body.vertex_part[v] == r.segmentation.vertex_part[v];
-    }
-    const double fraction = static_cast<double>(agree) / static_cast<double>(counted);
+    const double fraction = label_agreement(body, r);
     // The segmentation issue asks for 97 %. The generator gives the deltoid to the arm and
     // the buttocks to the leg (flesh of the nearest primitive); the paper's planar cuts
     // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to the
@@ -118,6 +125,19 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
                    std::to_string(fraction));
   });
+}
+
+TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
+  // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
+  // these bodies skip the loader). Measured 2026-12-12: 90-97 %; the labels move with the
+  // joints (a skirt hides the crotch, holes and shells tear the shoulder level).
+  Artefacts artefacts = Artefacts::all();
+  artefacts.duplicate_vertices = false;
+  for_each_pose_body(
+      [](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
+        EXPECT_GE(label_agreement(body, r), 0.88) << "pose " << static_cast<int>(pose) << " seed " << seed;
+      },
+      artefacts);
 }
 
 float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
