@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -93,6 +94,17 @@ struct PrimRef {
   Vec3 centroid() const { return 0.5f * (lo + hi); }
 };
 
+TriangleBvh::Node to_node(const Aabb& box, uint32_t index, uint32_t count) {
+  TriangleBvh::Node n;
+  for (int k = 0; k < 3; ++k) {
+    n.lo[k] = box.lo[k];
+    n.hi[k] = box.hi[k];
+  }
+  n.index = index;
+  n.count = count;
+  return n;
+}
+
 class Builder {
  public:
   Builder(const Mesh& mesh, const BvhOptions& options, float pad)
@@ -129,14 +141,7 @@ class Builder {
       stack.pop_back();
       const BuildNode& b = nodes_[it.build];
       const uint32_t f = static_cast<uint32_t>(out.size());
-      TriangleBvh::Node n{};
-      for (int k = 0; k < 3; ++k) {
-        n.lo[k] = b.box.lo[k];
-        n.hi[k] = b.box.hi[k];
-      }
-      n.count = b.count;
-      n.index = b.count ? b.index : 0;
-      out.push_back(n);
+      out.push_back(to_node(b.box, b.count ? b.index : 0, b.count));
       if (it.parent != UINT32_MAX) out[it.parent].index = f;
       if (b.count == 0) {
         stack.push_back({b.index + 1, f});
@@ -350,6 +355,248 @@ class Builder {
   tbb::concurrent_vector<BuildNode> nodes_;
 };
 
+// Morton codes: this many bits an axis, a 1024^3 grid over the mesh's box (a 1M-triangle
+// body scan has about one triangle an occupied cell).
+constexpr int kMortonBits = 10;
+constexpr uint32_t kMortonCells = 1u << kMortonBits;
+// Subtrees over at most this many triangles are built by one task each.
+constexpr uint32_t kMortonTaskTriangles = 1u << 14;
+
+// The low 10 bits of v moved to every third bit (bit i to bit 3i).
+uint32_t spread_bits(uint32_t v) {
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+
+// Stable LSD radix sort of keys by their bits [32, 32 + bits), 10 bits a pass. Keys are
+// cut into fixed blocks (not one per thread): each block counts its digits, then writes
+// its keys in order at its own offsets, so the result is the one stable order on any
+// number of threads.
+void radix_sort_high_bits(std::vector<uint64_t>& keys, int bits) {
+  constexpr int kDigitBits = 10;
+  constexpr uint32_t kDigits = 1u << kDigitBits;
+  constexpr size_t kBlock = 1 << 15;
+  const size_t n = keys.size(), blocks = (n + kBlock - 1) / kBlock;
+  std::vector<uint64_t> tmp(n);
+  std::vector<uint32_t> offset(blocks * kDigits);
+  for (int shift = 32; shift < 32 + bits; shift += kDigitBits) {
+    auto digit = [shift](uint64_t k) { return static_cast<uint32_t>(k >> shift) & (kDigits - 1); };
+    auto block_end = [&](size_t b) { return std::min(n, (b + 1) * kBlock); };
+    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+      uint32_t* count = &offset[b * kDigits];
+      std::fill(count, count + kDigits, 0u);
+      for (size_t i = b * kBlock; i < block_end(b); ++i) ++count[digit(keys[i])];
+    });
+    uint32_t sum = 0;
+    for (uint32_t d = 0; d < kDigits; ++d)
+      for (size_t b = 0; b < blocks; ++b) {
+        const uint32_t c = offset[b * kDigits + d];
+        offset[b * kDigits + d] = sum;
+        sum += c;
+      }
+    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+      uint32_t* next = &offset[b * kDigits];
+      for (size_t i = b * kBlock; i < block_end(b); ++i) tmp[next[digit(keys[i])]++] = keys[i];
+    });
+    keys.swap(tmp);
+  }
+}
+
+// Linear BVH: triangles sorted by the Morton code of their centroids (the centre of their
+// vertices' box), then split top-down where the highest differing code bit of a range
+// flips. A range whose codes are all equal is coded again on its own centroids' box and
+// sorted (a few far outliers cannot squeeze the rest into one cell); one whose centroids
+// coincide, or one deeper than kMaxCodeDepth, splits at its middle, which bounds the
+// depth. Boxes are merged bottom-up from the leaves, so after the sort each triangle is
+// read once. The top of the tree is split serially into subtrees of at most
+// kMortonTaskTriangles; each is built by one task, depth-first into its own array, and
+// the arrays are then copied into place: the depth-first layout of the whole tree, the
+// same on any number of threads.
+class MortonBuilder {
+ public:
+  MortonBuilder(const Mesh& mesh, const BvhOptions& options, const Aabb& box, float pad)
+      : mesh_(mesh), pad_(pad), max_leaf_(static_cast<uint32_t>(options.max_leaf_triangles)) {
+    const uint32_t n = mesh.triangle_count();
+    if (n == 0) return;
+    keys_.resize(n);
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096), [&](const auto& r) {
+      const MortonGrid grid(box);
+      for (uint32_t t = r.begin(); t != r.end(); ++t) keys_[t] = uint64_t(grid.code(centroid(t))) << 32 | t;
+    });
+    // Stable on keys made in triangle order: equal codes stay in triangle order.
+    radix_sort_high_bits(keys_, 3 * kMortonBits);
+
+    std::vector<Task> tasks;
+    const Child root = plan(0, n, 0, tasks);
+    tbb::parallel_for(size_t(0), tasks.size(), [&](size_t k) {
+      Task& t = tasks[k];
+      t.nodes.reserve(t.end - t.begin);  // about 0.7 nodes a triangle at 4 a leaf
+      t.box = build_subtree(t.begin, t.end, t.depth, t.nodes);
+    });
+    size_t total = top_.size();
+    for (const Task& t : tasks) total += t.nodes.size();
+    nodes_.resize(total);
+    uint32_t next = 0;
+    place(root, tasks, next);
+    tbb::parallel_for(size_t(0), tasks.size(), [&](size_t k) {
+      const Task& t = tasks[k];
+      for (size_t i = 0; i < t.nodes.size(); ++i) {
+        TriangleBvh::Node node = t.nodes[i];
+        if (node.count == 0) node.index += t.base;
+        nodes_[t.base + i] = node;
+      }
+    });
+  }
+
+  std::vector<TriangleBvh::Node> take_nodes() { return std::move(nodes_); }
+  // Triangle ids in leaf order.
+  std::vector<uint32_t> leaf_ids() const {
+    std::vector<uint32_t> ids(keys_.size());
+    tbb::parallel_for(size_t(0), keys_.size(), [&](size_t i) { ids[i] = static_cast<uint32_t>(keys_[i]); });
+    return ids;
+  }
+
+ private:
+  // Past this depth ranges split at their middle: depth <= 64 + 32, within kStackSize.
+  static constexpr int kMaxCodeDepth = 64;
+
+  // Cells of a box: kMortonCells an axis.
+  struct MortonGrid {
+    Vec3 lo, scale;
+    explicit MortonGrid(const Aabb& b) : lo(b.lo) {
+      const Vec3 ext = b.extent();
+      for (int k = 0; k < 3; ++k) {
+        // The factor below 1 keeps the largest coordinate in the last cell. An extent so
+        // small that the scale overflows (below ~1e-35) leaves the axis out.
+        scale[k] = ext[k] > 0 ? float(kMortonCells) * (1.0f - 1e-6f) / ext[k] : 0.0f;
+        if (!std::isfinite(scale[k])) scale[k] = 0;
+      }
+    }
+    uint32_t code(const Vec3& c) const {
+      uint32_t code = 0;
+      for (int k = 0; k < 3; ++k) {
+        const float cell = std::clamp((c[k] - lo[k]) * scale[k], 0.0f, float(kMortonCells - 1));
+        code |= spread_bits(static_cast<uint32_t>(cell)) << k;
+      }
+      return code;
+    }
+  };
+
+  // A subtree built by one task, indices relative to its own array until placed at base.
+  struct Task {
+    uint32_t begin, end;
+    int depth;
+    std::vector<TriangleBvh::Node> nodes;
+    Aabb box;
+    uint32_t base = 0;
+  };
+  // A child in the serially split top of the tree: a top node or a task.
+  struct Child {
+    bool task;
+    uint32_t index;
+  };
+  struct TopNode {
+    Child left, right;
+  };
+
+  Aabb triangle_box(uint32_t t) const {
+    Aabb b;
+    for (uint32_t v : mesh_.triangles[t]) b.extend(mesh_.positions[v]);
+    return b;
+  }
+  Vec3 centroid(uint32_t t) const {
+    const Aabb b = triangle_box(t);
+    return 0.5f * (b.lo + b.hi);
+  }
+  static uint32_t code_of(uint64_t key) { return static_cast<uint32_t>(key >> 32); }
+
+  // Where keys[begin, end) (more than one leaf's worth) splits; may reorder the range.
+  uint32_t split(uint32_t begin, uint32_t end, int depth) {
+    const uint32_t middle = begin + (end - begin) / 2;
+    if (depth >= kMaxCodeDepth) return middle;
+    if (code_of(keys_[begin]) == code_of(keys_[end - 1])) {
+      Aabb box;
+      for (uint32_t i = begin; i < end; ++i) box.extend(centroid(static_cast<uint32_t>(keys_[i])));
+      if (!(box.extent().array() > 0).any()) return middle;
+      const MortonGrid grid(box);
+      for (uint32_t i = begin; i < end; ++i) {
+        const auto t = static_cast<uint32_t>(keys_[i]);
+        keys_[i] = uint64_t(grid.code(centroid(t))) << 32 | t;
+      }
+      std::sort(keys_.begin() + begin, keys_.begin() + end);
+      if (code_of(keys_[begin]) == code_of(keys_[end - 1])) return middle;
+    }
+    // The range's codes share every bit above the highest differing one, so those with
+    // that bit clear come first.
+    const uint32_t bit = 1u << (31 - std::countl_zero(code_of(keys_[begin]) ^ code_of(keys_[end - 1])));
+    return static_cast<uint32_t>(std::partition_point(keys_.begin() + begin, keys_.begin() + end,
+                                                      [&](uint64_t k) { return !(code_of(k) & bit); }) -
+                                 keys_.begin());
+  }
+
+  Child plan(uint32_t begin, uint32_t end, int depth, std::vector<Task>& tasks) {
+    if (end - begin <= kMortonTaskTriangles) {
+      tasks.push_back({begin, end, depth, {}, {}});
+      return {true, static_cast<uint32_t>(tasks.size() - 1)};
+    }
+    const uint32_t mid = split(begin, end, depth);
+    const auto self = static_cast<uint32_t>(top_.size());
+    top_.emplace_back();
+    const Child left = plan(begin, mid, depth + 1, tasks);
+    const Child right = plan(mid, end, depth + 1, tasks);
+    top_[self] = {left, right};
+    return {false, self};
+  }
+
+  // Builds keys[begin, end) depth-first into out; returns its box.
+  Aabb build_subtree(uint32_t begin, uint32_t end, int depth, std::vector<TriangleBvh::Node>& out) {
+    const auto self = static_cast<uint32_t>(out.size());
+    out.emplace_back();
+    Aabb box;
+    if (end - begin <= max_leaf_) {
+      for (uint32_t i = begin; i < end; ++i) box = merged(box, triangle_box(static_cast<uint32_t>(keys_[i])));
+      box.lo.array() -= pad_;
+      box.hi.array() += pad_;
+      out[self] = to_node(box, begin, end - begin);
+      return box;
+    }
+    const uint32_t mid = split(begin, end, depth);
+    const Aabb left = build_subtree(begin, mid, depth + 1, out);
+    const auto right = static_cast<uint32_t>(out.size());
+    box = merged(left, build_subtree(mid, end, depth + 1, out));
+    out[self] = to_node(box, right, 0);
+    return box;
+  }
+
+  // Lays the top out depth-first from position `next`, giving each task its base;
+  // returns the child's box.
+  Aabb place(const Child& c, std::vector<Task>& tasks, uint32_t& next) {
+    if (c.task) {
+      Task& t = tasks[c.index];
+      t.base = next;
+      next += static_cast<uint32_t>(t.nodes.size());
+      return t.box;
+    }
+    const uint32_t self = next++;
+    const Aabb left = place(top_[c.index].left, tasks, next);
+    const uint32_t right = next;
+    const Aabb box = merged(left, place(top_[c.index].right, tasks, next));
+    nodes_[self] = to_node(box, right, 0);
+    return box;
+  }
+
+  const Mesh& mesh_;
+  float pad_;
+  uint32_t max_leaf_;
+  std::vector<uint64_t> keys_;  // code << 32 | triangle, in Morton order (leaf order)
+  std::vector<TopNode> top_;
+  std::vector<TriangleBvh::Node> nodes_;
+};
+
 void validate(const Mesh& mesh, const BvhOptions& options) {
   if (options.max_leaf_triangles < 1 || options.max_leaf_triangles > 16)
     throw std::invalid_argument("BvhOptions::max_leaf_triangles must be in 1..16, got " +
@@ -372,10 +619,10 @@ void validate(const Mesh& mesh, const BvhOptions& options) {
                        "remove NaN/inf vertices before building the BVH");
 }
 
-// Box padding: a few float ulps of the largest coordinate, so round-off in the slab
-// test (and in the projected triangle test) never misses a triangle on a box face.
-float box_padding(const Mesh& mesh) {
-  const Aabb b = bounds(mesh);
+// Box padding: a few float ulps of the largest coordinate of b (the mesh's bounds), so
+// round-off in the slab test (and in the projected triangle test) never misses a triangle
+// on a box face.
+float box_padding(const Mesh& mesh, const Aabb& b) {
   if (mesh.positions.empty()) return 0;
   const float scale = std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
   return 1e-6f * std::max(scale, std::numeric_limits<float>::min());
@@ -452,7 +699,15 @@ TriangleBvh::Hit to_hit(const RayTriangleHit& h, uint32_t tri) {
 
 TriangleBvh::TriangleBvh(const Mesh& mesh, const BvhOptions& options) : mesh_(mesh) {
   validate(mesh, options);
-  Builder builder(mesh, options, box_padding(mesh));
+  const Aabb box = bounds(mesh);
+  const float pad = box_padding(mesh, box);
+  if (options.split == BvhSplit::Morton) {
+    MortonBuilder builder(mesh, options, box, pad);
+    nodes_ = builder.take_nodes();
+    ids_ = builder.leaf_ids();
+    return;
+  }
+  Builder builder(mesh, options, pad);
   builder.build();
   nodes_ = builder.flatten();
   ids_ = builder.leaf_ids();

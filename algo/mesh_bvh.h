@@ -1,15 +1,18 @@
 // Bounding volume hierarchy over a mesh's triangles, for ray, segment and
 // nearest-point queries (bone-inside-body checks of the joint stage, paper 3.3.2).
 //
-// Build: top-down over triangle centroids, either median split on the longest
-// centroid axis (default) or binned SAH (all three axes, `sah_bins` bins). Children are built as
-// parallel TBB tasks and large nodes bin in parallel; the result does not depend on
-// the thread count (partitioning is deterministic and the nodes are renumbered in
-// depth-first order afterwards). Layout: one flat array of 32-byte nodes, left child
-// right after its parent, 32-bit indices; leaves index a permuted triangle-id array.
-// Memory: 4 bytes a triangle plus 32 a node; SAH trees end in leaves of 1-2 triangles
-// (~36 bytes a triangle in all), median trees of 2-4 (~21). The mesh is referenced, not
-// copied, and must outlive the BVH.
+// Build, over triangle centroids: Morton (default; a linear BVH: the centroids sorted
+// along a Z-order curve by a parallel radix sort, the tree split at the curve's code bits,
+// boxes merged bottom-up), or top-down with a median split on the longest centroid axis,
+// or binned SAH (all three axes, `sah_bins` bins). Subtrees are built as parallel TBB
+// tasks and large nodes bin in parallel; the result does not depend on the thread count
+// (sorting and partitioning are deterministic and the nodes are laid out in depth-first
+// order). Layout: one flat array of 32-byte nodes, left child right after its parent,
+// 32-bit indices; leaves index a permuted triangle-id array. Memory: 4 bytes a triangle
+// plus 32 a node; SAH trees end in leaves of 1-2 triangles (~36 bytes a triangle in
+// all), median trees of 2-4 (~21), Morton trees of 1-4 (~26). The mesh is referenced,
+// not copied, and must outlive the BVH. Every split kind answers every query the same
+// (hits and ties are decided per triangle); they differ in build time and query speed.
 //
 // Robustness: ray/triangle tests are watertight (algo/triangle_queries.h): a ray or
 // segment through a shared edge or vertex crosses exactly one of the triangles there.
@@ -30,14 +33,15 @@ namespace bodyskel {
 enum class BvhSplit : uint8_t {
   Median,  // half the triangles each side, along the longest centroid axis
   Sah,     // binned surface area heuristic: ~20% cheaper trees, twice the build time
+  Morton,  // linear BVH: centroids sorted along a Morton curve, split at its code bits
 };
 
 struct BvhOptions {
-  // How interior nodes are split. Default Median: at 1M triangles it builds in half
-  // the time of SAH (~0.3 s against ~0.7 s on one core) and its queries are only
-  // ~10-15% slower; the joint stage makes a few thousand queries a mesh, so the build
-  // dominates. Sah pays off for query-heavy uses (millions of rays).
-  BvhSplit split = BvhSplit::Median;
+  // How interior nodes are split. Default Morton: at 1M triangles it builds ~4x faster
+  // than Median and ~10x faster than SAH (bench_bvh.cpp, BM_BvhBuild), and its queries
+  // are about as fast as Median's; the joint stage makes a few thousand queries a mesh,
+  // so the build dominates. Sah pays off for query-heavy uses (millions of rays).
+  BvhSplit split = BvhSplit::Morton;
   // Leaves hold at most this many triangles (1..16). Default 4: SAH makes smaller
   // leaves where that pays; larger leaves shrink the tree (memory) but test more
   // triangles a query.

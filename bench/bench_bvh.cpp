@@ -1,5 +1,5 @@
 // Triangle BVH and inside test at dense-scan size: a 1M-triangle tessellated sphere.
-// Build time on one thread and on all (TBB), SAH and median; queries a second.
+// Build time on one thread and on all (TBB), SAH, median and Morton; queries a second.
 #include "../tests/bvh/shapes.h"
 #include "algo/inside_test.h"
 #include "algo/mesh_bvh.h"
@@ -19,15 +19,21 @@ const Mesh& sphere_1m() {
   return mesh;
 }
 
-// The 1M-triangle BVH, built once a split kind: range(0) 0 = SAH, 1 = median.
+// Split kinds by benchmark argument: 0 = SAH, 1 = median, 2 = Morton (the default).
+BvhSplit split_of(int64_t arg) {
+  constexpr BvhSplit kinds[] = {BvhSplit::Sah, BvhSplit::Median, BvhSplit::Morton};
+  return kinds[arg];
+}
+
+// The 1M-triangle BVH, built once a split kind: range(0) as split_of.
 const TriangleBvh& bvh_1m(const benchmark::State& state) {
   auto build = [](BvhSplit split) {
     BvhOptions o;
     o.split = split;
     return TriangleBvh(sphere_1m(), o);
   };
-  static const TriangleBvh sah = build(BvhSplit::Sah), median = build(BvhSplit::Median);
-  return state.range(0) ? median : sah;
+  static const TriangleBvh trees[] = {build(split_of(0)), build(split_of(1)), build(split_of(2))};
+  return trees[state.range(0)];
 }
 
 std::vector<Vec3> random_points(int n, float radius, uint32_t seed) {
@@ -48,11 +54,11 @@ std::vector<Vec3> near_surface_points(int n, uint32_t seed) {
   return out;
 }
 
-// Arg 0: threads (0 = all); arg 1: 0 = SAH, 1 = median (the default).
+// Arg 0: threads (0 = all); arg 1: the split kind (split_of).
 void BM_BvhBuild(benchmark::State& state) {
   const Mesh& mesh = sphere_1m();
   BvhOptions options;
-  options.split = state.range(1) ? BvhSplit::Median : BvhSplit::Sah;
+  options.split = split_of(state.range(1));
   tbb::task_arena arena(state.range(0) ? int(state.range(0)) : tbb::task_arena::automatic);
   TriangleBvh::Stats stats;
   for (auto _ : state) {
@@ -69,8 +75,8 @@ void BM_BvhBuild(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * mesh.triangle_count());
 }
 BENCHMARK(BM_BvhBuild)
-    ->ArgsProduct({{1, 0}, {0, 1}})
-    ->ArgNames({"threads", "median"})
+    ->ArgsProduct({{1, 0}, {0, 1, 2}})
+    ->ArgNames({"threads", "split"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -87,7 +93,7 @@ void BM_FirstHit(benchmark::State& state) {
   benchmark::DoNotOptimize(hits);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_FirstHit)->ArgName("median")->Arg(0)->Arg(1);
+BENCHMARK(BM_FirstHit)->ArgName("split")->DenseRange(0, 2);
 
 // Bone-like segments (length ~0.6 of the radius), about half crossing the surface.
 void BM_SegmentCrosses(benchmark::State& state) {
@@ -101,7 +107,7 @@ void BM_SegmentCrosses(benchmark::State& state) {
   benchmark::DoNotOptimize(crossed);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SegmentCrosses)->ArgName("median")->Arg(0)->Arg(1);
+BENCHMARK(BM_SegmentCrosses)->ArgName("split")->DenseRange(0, 2);
 
 void BM_Nearest(benchmark::State& state) {
   const TriangleBvh& bvh = bvh_1m(state);
@@ -112,7 +118,7 @@ void BM_Nearest(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Nearest)->ArgName("median")->Arg(0)->Arg(1);
+BENCHMARK(BM_Nearest)->ArgName("split")->DenseRange(0, 2);
 
 void BM_Inside(benchmark::State& state) {
   const TriangleBvh& bvh = bvh_1m(state);
@@ -123,7 +129,7 @@ void BM_Inside(benchmark::State& state) {
   benchmark::DoNotOptimize(inside);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Inside)->ArgName("median")->Arg(0)->Arg(1);
+BENCHMARK(BM_Inside)->ArgName("split")->DenseRange(0, 2);
 
 // inside_many over 64K points, all threads.
 void BM_InsideMany(benchmark::State& state) {
@@ -134,9 +140,8 @@ void BM_InsideMany(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * p.size());
 }
 BENCHMARK(BM_InsideMany)
-    ->ArgName("median")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgName("split")
+    ->DenseRange(0, 2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <cstring>
+#include <optional>
 #include <random>
 
 namespace bodyskel {
@@ -182,10 +183,12 @@ void expect_same(const std::optional<TriangleBvh::Hit>& a,
   EXPECT_EQ(a->v, b->v);
 }
 
-void check_against_reference(const Mesh& m, const TriangleBvh& bvh, uint32_t seed) {
+// Queries in and around `box` (default: the mesh's bounds).
+void check_against_reference(const Mesh& m, const TriangleBvh& bvh, uint32_t seed,
+                             const std::optional<Aabb>& region = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0, 1);
-  const Aabb box = bounds(m);
+  const Aabb box = region ? *region : bounds(m);
   const float diag = box.diagonal();
   std::vector<TriangleBvh::Hit> hits, ref;
   int found = 0;
@@ -221,18 +224,23 @@ void check_against_reference(const Mesh& m, const TriangleBvh& bvh, uint32_t see
   EXPECT_GT(found, 30);
 }
 
+constexpr BvhSplit kSplits[] = {BvhSplit::Sah, BvhSplit::Median, BvhSplit::Morton};
+
 TEST(TriangleBvh, MatchesBruteForceReference) {
   for (const Case& c : reference_cases()) {
     SCOPED_TRACE(c.name);
-    for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median}) {
+    for (BvhSplit split : kSplits) {
       BvhOptions o;
       o.split = split;
       check_against_reference(c.mesh, TriangleBvh(c.mesh, o), 11);
     }
-    BvhOptions big;
-    big.max_leaf_triangles = 16;
-    big.sah_bins = 3;
-    check_against_reference(c.mesh, TriangleBvh(c.mesh, big), 12);
+    for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Morton}) {
+      BvhOptions big;
+      big.split = split;
+      big.max_leaf_triangles = 16;
+      big.sah_bins = 3;
+      check_against_reference(c.mesh, TriangleBvh(c.mesh, big), 12);
+    }
   }
 }
 
@@ -276,7 +284,7 @@ void check_structure(const Mesh& m, const TriangleBvh& bvh, int max_leaf) {
 
 TEST(TriangleBvh, StructureIsValid) {
   const Mesh m = shapes::torus(1.0f, 0.3f, 96, 32);
-  for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median})
+  for (BvhSplit split : kSplits)
     for (int leaf : {1, 4, 16}) {
       BvhOptions o;
       o.split = split;
@@ -301,7 +309,7 @@ TEST(TriangleBvh, SahTreeIsCheaperThanMedian) {
 TEST(TriangleBvh, ParallelBuildEqualsSerialBuild) {
   const Mesh m = shapes::uv_sphere(Vec3(0.1f, 0.2f, 0.3f), 1.0f, 300, 400);
   ASSERT_GT(m.triangle_count(), 200000u);
-  for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median}) {
+  for (BvhSplit split : kSplits) {
     BvhOptions o;
     o.split = split;
     const TriangleBvh parallel(m, o);
@@ -314,6 +322,70 @@ TEST(TriangleBvh, ParallelBuildEqualsSerialBuild) {
     EXPECT_EQ(parallel.leaf_triangles(), serial->leaf_triangles());
     check_structure(m, parallel, o.max_leaf_triangles);
   }
+}
+
+// Triangles the Morton grid over the whole box cannot tell apart: a small dense sphere
+// far from one outlier (in one cell: coded again on their own box), a pile of
+// coincident triangles (split at the middle), and a chain of triangles at x = 2^-k, each
+// nearer the others than the last, which only a split at the middle past the depth limit
+// keeps from a tree as deep as the chain.
+// Expected traversal cost of the nodes inside `region`, relative to its area: low for a
+// tree over the triangles there, about their count for a list of boxes each as big as
+// the region.
+double cost_inside(const TriangleBvh& bvh, const Aabb& region) {
+  auto half_area = [](const float* lo, const float* hi) {
+    const Vec3 e(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    return double(e.x()) * e.y() + double(e.y()) * e.z() + double(e.z()) * e.x();
+  };
+  const float rlo[3] = {region.lo.x(), region.lo.y(), region.lo.z()};
+  const float rhi[3] = {region.hi.x(), region.hi.y(), region.hi.z()};
+  double cost = 0;
+  for (const TriangleBvh::Node& n : bvh.nodes()) {
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) inside = inside && n.lo[k] >= rlo[k] && n.hi[k] <= rhi[k];
+    if (inside) cost += half_area(n.lo, n.hi) / half_area(rlo, rhi) * (n.count ? n.count : 1);
+  }
+  return cost;
+}
+
+TEST(TriangleBvh, MortonBuildOfCrowdedCentroids) {
+  // Shuffled, so that the triangle order says nothing about where they are.
+  Mesh outlier = shapes::uv_sphere(Vec3(0.5f, 0.5f, 0.5f), 1e-2f, 24, 32);
+  std::mt19937 rng(5);
+  std::shuffle(outlier.triangles.begin(), outlier.triangles.end(), rng);
+  const Aabb sphere = bounds(outlier);
+  const uint32_t far = outlier.vertex_count();
+  outlier.positions.insert(outlier.positions.end(), {Vec3(100, 100, 100), Vec3(101, 100, 100), Vec3(100, 101, 100)});
+  outlier.triangles.push_back({far, far + 1, far + 2});
+
+  Mesh pile;
+  pile.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  for (int i = 0; i < 500; ++i) pile.triangles.push_back({0, 1, 2});
+
+  Mesh chain;
+  for (uint32_t k = 0; k < 120; ++k) {
+    const float x = std::ldexp(1.0f, -int(k)), s = x / 8;
+    chain.positions.insert(chain.positions.end(), {Vec3(x, 0, 0), Vec3(x, s, 0), Vec3(x, 0, s)});
+    chain.triangles.push_back({3 * k, 3 * k + 1, 3 * k + 2});
+  }
+
+  BvhOptions o;
+  o.split = BvhSplit::Morton;
+  for (const Mesh* m : {&outlier, &pile, &chain}) {
+    const TriangleBvh bvh(*m, o);
+    check_structure(*m, bvh, o.max_leaf_triangles);
+    EXPECT_LE(bvh.stats().max_depth, 100u);
+  }
+  // The sphere far from the outlier gets a spatial tree of its own, as good as the
+  // median build's, not a list split in triangle order.
+  const TriangleBvh bvh(outlier, o);
+  BvhOptions median;
+  median.split = BvhSplit::Median;
+  const Aabb around{sphere.lo - Vec3::Constant(2e-4f), sphere.hi + Vec3::Constant(2e-4f)};  // boxes: +1e-4
+  EXPECT_LT(cost_inside(bvh, around), 1.5 * cost_inside(TriangleBvh(outlier, median), around));
+  check_against_reference(outlier, bvh, 13, sphere);
+  // The chain runs into the depth limit: past it, splits by count.
+  EXPECT_GT(TriangleBvh(chain, o).stats().max_depth, 64u);
 }
 
 TEST(TriangleBvh, NearestOnSphereIsRadialDistance) {
