@@ -192,11 +192,15 @@ std::vector<std::vector<Vec3>> CurveSkeleton::polylines() const {
 
 CurveSkeleton extract_curve_skeleton(const Mesh& mesh, const Segmentation& seg, const LevelSetEngine& engine,
                                      const CurveSkeletonOptions& opt) {
+  return extract_curve_skeleton(mesh, vertex_adjacency(mesh), seg, engine, opt);
+}
+
+CurveSkeleton extract_curve_skeleton(const Mesh& mesh, const Csr& adjacency, const Segmentation& seg,
+                                     const LevelSetEngine& engine, const CurveSkeletonOptions& opt) {
   if (opt.isolines < 4) throw Error("curve skeleton: need at least 4 isolines per part");
   CurveSkeleton sk;
   const std::array<uint32_t, kPartCount> sources = {seg.head_top, seg.hand_tip[0], seg.hand_tip[1], seg.foot_tip[0],
                                                     seg.foot_tip[1]};
-  const Csr adjacency = vertex_adjacency(mesh);  // once, shared by the five part graphs
   tbb::task_group group;
   for (int p = 0; p < kPartCount; ++p)
     group.run([&, p] { sk.parts[p] = part_skeleton(mesh, adjacency, seg, static_cast<Part>(p), sources[p], engine, opt); });

@@ -70,5 +70,8 @@ struct CurveSkeleton {
 // part yields fewer than 3 nodes.
 CurveSkeleton extract_curve_skeleton(const Mesh& canonical, const Segmentation& seg, const LevelSetEngine& engine,
                                      const CurveSkeletonOptions& options = {});
+// The same with the mesh's vertex adjacency (core/mesh.h) given (see segment_body).
+CurveSkeleton extract_curve_skeleton(const Mesh& canonical, const Csr& adjacency, const Segmentation& seg,
+                                     const LevelSetEngine& engine, const CurveSkeletonOptions& options = {});
 
 }  // namespace bodyskel

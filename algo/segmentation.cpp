@@ -233,7 +233,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
 // Labels every vertex from the regions of the planes: the triangles a region's loops run
 // through give their vertices its part (the nearest plane wins); the rest take the part of
 // a labelled mesh neighbour, round by round.
-void label_from_regions(const Mesh& mesh, const SweepRun& run, const std::vector<std::vector<uint8_t>>& region_part,
+void label_from_regions(const Mesh& mesh, const Csr& adjacency, const SweepRun& run, const std::vector<std::vector<uint8_t>>& region_part,
                         std::vector<uint8_t>& part) {
   const uint32_t nv = mesh.vertex_count();
   std::vector<float> best(nv, std::numeric_limits<float>::infinity());
@@ -251,7 +251,6 @@ void label_from_regions(const Mesh& mesh, const SweepRun& run, const std::vector
           }
     }
   }
-  const Csr adjacency = vertex_adjacency(mesh);
   std::vector<uint8_t> next = part;
   for (bool changed = true; changed;) {
     std::atomic<bool> any{false};
@@ -293,6 +292,11 @@ uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, 
 }  // namespace
 
 Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine& engine,
+                          const SegmentationOptions& opt) {
+  return segment_body(mesh, vertex_adjacency(mesh), stature, engine, opt);
+}
+
+Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature, const LevelSetEngine& engine,
                           const SegmentationOptions& opt) {
   if (mesh.triangles.empty()) throw NotHumanoidError("segmentation", "the mesh has no triangles");
   Segmentation seg;
@@ -377,7 +381,7 @@ Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine&
       region_part[k][j] = p;
     }
   }
-  label_from_regions(mesh, run, region_part, seg.vertex_part);
+  label_from_regions(mesh, adjacency, run, region_part, seg.vertex_part);
   // Legs hidden in one region (proportions or hip height): split at the mirror plane.
   // Lateral arms: the trunk beyond the shoulder boundary, down to just below the arm's
   // underside there (not the hips, which can reach as far out as the armpit).

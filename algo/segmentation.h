@@ -90,5 +90,9 @@ struct Segmentation {
 // humanoid (no two legs, no two arms) and no assist resolves it.
 Segmentation segment_body(const Mesh& canonical, float stature, const LevelSetEngine& engine,
                           const SegmentationOptions& options = {});
+// The same with the mesh's vertex adjacency (core/mesh.h) given, for a caller that needs it
+// for later stages too (it costs ~20 ms per million triangles).
+Segmentation segment_body(const Mesh& canonical, const Csr& adjacency, float stature, const LevelSetEngine& engine,
+                          const SegmentationOptions& options = {});
 
 }  // namespace bodyskel

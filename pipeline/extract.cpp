@@ -67,10 +67,11 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
                                              : opt.hip_height->value / r.frame.stature;
     seg_opt.hip_height = joint_opt.hip_height = f;
   }
-  r.segmentation = segment_body(canonical, r.frame.stature, engine, seg_opt);
+  const Csr adjacency = vertex_adjacency(canonical);  // once, for the labels and the five part graphs
+  r.segmentation = segment_body(canonical, adjacency, r.frame.stature, engine, seg_opt);
   clock.lap("segmentation");
 
-  r.skeleton = extract_curve_skeleton(canonical, r.segmentation, engine, opt.skeleton);
+  r.skeleton = extract_curve_skeleton(canonical, adjacency, r.segmentation, engine, opt.skeleton);
   clock.lap("curve_skeleton");
 
   std::optional<TriangleBvh> bvh;
