@@ -409,13 +409,13 @@ void radix_sort_high_bits(std::vector<uint64_t>& keys, int bits) {
 // Linear BVH: triangles sorted by the Morton code of their centroids (the centre of their
 // vertices' box), then split top-down where the highest differing code bit of a range
 // flips. A range whose codes are all equal is coded again on its own centroids' box and
-// sorted (a few far outliers cannot squeeze the rest into one cell); one whose centroids
-// coincide, or one deeper than kMaxCodeDepth, splits at its middle, which bounds the
-// depth. Boxes are merged bottom-up from the leaves, so after the sort each triangle is
-// read once. The top of the tree is split serially into subtrees of at most
-// kMortonTaskTriangles; each is built by one task, depth-first into its own array, and
-// the arrays are then copied into place: the depth-first layout of the whole tree, the
-// same on any number of threads.
+// sorted (a few far outliers cannot squeeze the rest into one cell); a small one, one
+// whose centroids coincide, or one deeper than kMaxCodeDepth splits at its middle (the
+// last bounds the depth). The top of the tree is split serially into subtrees of at most
+// kMortonTaskTriangles, one task each. A task first finds its splits (and so its node
+// count); once every task's place in the depth-first layout is known, it replays them,
+// writing its nodes in place and merging boxes bottom-up from the leaves, so each
+// triangle is read once after the sort. The layout is the same on any number of threads.
 class MortonBuilder {
  public:
   MortonBuilder(const Mesh& mesh, const BvhOptions& options, const Aabb& box, float pad)
@@ -431,25 +431,21 @@ class MortonBuilder {
     radix_sort_high_bits(keys_, 3 * kMortonBits);
 
     std::vector<Task> tasks;
-    const Child root = plan(0, n, 0, tasks);
+    const Child root = plan_top(0, n, 0, tasks);
     tbb::parallel_for(size_t(0), tasks.size(), [&](size_t k) {
       Task& t = tasks[k];
-      t.nodes.reserve(t.end - t.begin);  // about 0.7 nodes a triangle at 4 a leaf
-      t.box = build_subtree(t.begin, t.end, t.depth, t.nodes);
+      t.nodes = plan_subtree(t.begin, t.end, t.depth, t.splits);
     });
-    size_t total = top_.size();
-    for (const Task& t : tasks) total += t.nodes.size();
+    uint32_t total = 0;
+    lay_out(root, tasks, total);
     nodes_.resize(total);
-    uint32_t next = 0;
-    place(root, tasks, next);
     tbb::parallel_for(size_t(0), tasks.size(), [&](size_t k) {
-      const Task& t = tasks[k];
-      for (size_t i = 0; i < t.nodes.size(); ++i) {
-        TriangleBvh::Node node = t.nodes[i];
-        if (node.count == 0) node.index += t.base;
-        nodes_[t.base + i] = node;
-      }
+      Task& t = tasks[k];
+      const uint32_t* split = t.splits.data();
+      uint32_t next = t.base;
+      t.box = build_subtree(t.begin, t.end, split, next);
     });
+    top_box(root, tasks);
   }
 
   std::vector<TriangleBvh::Node> take_nodes() { return std::move(nodes_); }
@@ -463,6 +459,10 @@ class MortonBuilder {
  private:
   // Past this depth ranges split at their middle: depth <= 64 + 32, within kStackSize.
   static constexpr int kMaxCodeDepth = 64;
+  // Ranges of equal codes over this many triangles are coded again (smaller ones split
+  // at the middle): at 5M triangles a body has 1-3 a cell, and coding those again would
+  // read the mesh for every one.
+  static constexpr uint32_t kRecodeMinTriangles = 32;
 
   // Cells of a box: kMortonCells an axis.
   struct MortonGrid {
@@ -486,13 +486,14 @@ class MortonBuilder {
     }
   };
 
-  // A subtree built by one task, indices relative to its own array until placed at base.
+  // A subtree built by one task: its range, its splits in depth-first order, its node
+  // count, where its nodes start and its box.
   struct Task {
     uint32_t begin, end;
     int depth;
-    std::vector<TriangleBvh::Node> nodes;
+    std::vector<uint32_t> splits;
+    uint32_t nodes = 0, base = 0;
     Aabb box;
-    uint32_t base = 0;
   };
   // A child in the serially split top of the tree: a top node or a task.
   struct Child {
@@ -501,6 +502,7 @@ class MortonBuilder {
   };
   struct TopNode {
     Child left, right;
+    uint32_t position = 0;
   };
 
   Aabb triangle_box(uint32_t t) const {
@@ -519,6 +521,8 @@ class MortonBuilder {
     const uint32_t middle = begin + (end - begin) / 2;
     if (depth >= kMaxCodeDepth) return middle;
     if (code_of(keys_[begin]) == code_of(keys_[end - 1])) {
+      // A few triangles in one cell are as good as together, whatever the split.
+      if (end - begin <= kRecodeMinTriangles) return middle;
       Aabb box;
       for (uint32_t i = begin; i < end; ++i) box.extend(centroid(static_cast<uint32_t>(keys_[i])));
       if (!(box.extent().array() > 0).any()) return middle;
@@ -538,54 +542,74 @@ class MortonBuilder {
                                  keys_.begin());
   }
 
-  Child plan(uint32_t begin, uint32_t end, int depth, std::vector<Task>& tasks) {
+  Child plan_top(uint32_t begin, uint32_t end, int depth, std::vector<Task>& tasks) {
     if (end - begin <= kMortonTaskTriangles) {
-      tasks.push_back({begin, end, depth, {}, {}});
+      tasks.push_back({begin, end, depth, {}, 0, 0, {}});
       return {true, static_cast<uint32_t>(tasks.size() - 1)};
     }
     const uint32_t mid = split(begin, end, depth);
     const auto self = static_cast<uint32_t>(top_.size());
     top_.emplace_back();
-    const Child left = plan(begin, mid, depth + 1, tasks);
-    const Child right = plan(mid, end, depth + 1, tasks);
-    top_[self] = {left, right};
+    const Child left = plan_top(begin, mid, depth + 1, tasks);
+    const Child right = plan_top(mid, end, depth + 1, tasks);
+    top_[self].left = left;
+    top_[self].right = right;
     return {false, self};
   }
 
-  // Builds keys[begin, end) depth-first into out; returns its box.
-  Aabb build_subtree(uint32_t begin, uint32_t end, int depth, std::vector<TriangleBvh::Node>& out) {
-    const auto self = static_cast<uint32_t>(out.size());
-    out.emplace_back();
+  // Splits keys[begin, end) down to leaves, appending the split points depth-first;
+  // returns the subtree's node count. (Splitting may reorder keys, so the splits are
+  // found once and replayed by build_subtree.)
+  uint32_t plan_subtree(uint32_t begin, uint32_t end, int depth, std::vector<uint32_t>& splits) {
+    if (end - begin <= max_leaf_) return 1;
+    const uint32_t mid = split(begin, end, depth);
+    splits.push_back(mid);
+    const uint32_t left = plan_subtree(begin, mid, depth + 1, splits);
+    return 1 + left + plan_subtree(mid, end, depth + 1, splits);
+  }
+
+  // Positions of the top nodes and tasks in depth-first order from `next`.
+  void lay_out(const Child& c, std::vector<Task>& tasks, uint32_t& next) {
+    if (c.task) {
+      tasks[c.index].base = next;
+      next += tasks[c.index].nodes;
+      return;
+    }
+    TopNode& t = top_[c.index];
+    t.position = next++;
+    lay_out(t.left, tasks, next);
+    lay_out(t.right, tasks, next);
+  }
+  uint32_t position(const Child& c, const std::vector<Task>& tasks) const {
+    return c.task ? tasks[c.index].base : top_[c.index].position;
+  }
+
+  // Writes the subtree of keys[begin, end) at nodes_[next...] (depth-first), taking its
+  // split points from `split`; returns its box.
+  Aabb build_subtree(uint32_t begin, uint32_t end, const uint32_t*& split, uint32_t& next) {
+    const uint32_t self = next++;
     Aabb box;
     if (end - begin <= max_leaf_) {
       for (uint32_t i = begin; i < end; ++i) box = merged(box, triangle_box(static_cast<uint32_t>(keys_[i])));
       box.lo.array() -= pad_;
       box.hi.array() += pad_;
-      out[self] = to_node(box, begin, end - begin);
+      nodes_[self] = to_node(box, begin, end - begin);
       return box;
     }
-    const uint32_t mid = split(begin, end, depth);
-    const Aabb left = build_subtree(begin, mid, depth + 1, out);
-    const auto right = static_cast<uint32_t>(out.size());
-    box = merged(left, build_subtree(mid, end, depth + 1, out));
-    out[self] = to_node(box, right, 0);
+    const uint32_t mid = *split++;
+    const Aabb left = build_subtree(begin, mid, split, next);
+    const uint32_t right = next;
+    box = merged(left, build_subtree(mid, end, split, next));
+    nodes_[self] = to_node(box, right, 0);
     return box;
   }
 
-  // Lays the top out depth-first from position `next`, giving each task its base;
-  // returns the child's box.
-  Aabb place(const Child& c, std::vector<Task>& tasks, uint32_t& next) {
-    if (c.task) {
-      Task& t = tasks[c.index];
-      t.base = next;
-      next += static_cast<uint32_t>(t.nodes.size());
-      return t.box;
-    }
-    const uint32_t self = next++;
-    const Aabb left = place(top_[c.index].left, tasks, next);
-    const uint32_t right = next;
-    const Aabb box = merged(left, place(top_[c.index].right, tasks, next));
-    nodes_[self] = to_node(box, right, 0);
+  // Writes the top nodes once their tasks are built; returns the child's box.
+  Aabb top_box(const Child& c, const std::vector<Task>& tasks) {
+    if (c.task) return tasks[c.index].box;
+    const TopNode& t = top_[c.index];
+    const Aabb box = merged(top_box(t.left, tasks), top_box(t.right, tasks));
+    nodes_[t.position] = to_node(box, position(t.right, tasks), 0);
     return box;
   }
 
