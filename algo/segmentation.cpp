@@ -53,8 +53,9 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
   run.spacing.count = count;
   const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, dir, run.spacing));
   run.planes = build_cross_sections(sets, PlaneBasis::for_direction(dir), scale, opt);
-  // Holes as wide as the gap closing bridges within a plane are bridged across planes too.
-  const auto bridged = static_cast<uint32_t>(opt.max_gap * scale / run.spacing.step);
+  // A section lost to a hole is bridged across planes as far as the widest hole the gap
+  // closing accepts within a plane (an armpit hole can empty 7 % of stature of planes).
+  const auto bridged = static_cast<uint32_t>(opt.max_hole * scale / run.spacing.step);
   run.sweep = sweep_components(run.planes, run.spacing.step, bridged);
   return run;
 }
