@@ -25,8 +25,10 @@ constexpr size_t kMaxSamples = 40000;
 // the spread and the symmetry grid. Deterministic: a triangle gets a point each time the
 // running area passes another quantum, placed by the R2 low-discrepancy sequence.
 std::vector<Vec3> sample_points(const Mesh& mesh) {
+  std::vector<double> area(mesh.triangle_count());
+  tbb::parallel_for(uint32_t(0), mesh.triangle_count(), [&](uint32_t t) { area[t] = mesh.triangle_area(t); });
   double total = 0;
-  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) total += mesh.triangle_area(t);
+  for (double a : area) total += a;
   const double quantum = total / static_cast<double>(kMaxSamples);
   std::vector<Vec3> out;
   out.reserve(kMaxSamples + mesh.triangles.size() / 64);
@@ -34,7 +36,8 @@ std::vector<Vec3> sample_points(const Mesh& mesh) {
   size_t emitted = 0;
   for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
     const Tri& t = mesh.triangles[i];
-    running += mesh.triangle_area(i);
+    running += area[i];
+    if (static_cast<double>(emitted) * quantum >= running) continue;
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     for (; static_cast<double>(emitted) * quantum < running; ++emitted) {
       float u = std::fmod(0.5f + 0.75487766f * static_cast<float>(emitted % 4096), 1.0f);
@@ -87,18 +90,24 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
   return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
 }
 
-// Centre of the cross-section curve at height h (length-weighted mean of the slice
-// segments' midpoints). Works on low-poly meshes, where vertex bands may be empty.
-Vec3 section_centre(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float h) {
-  const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, up, LevelSpacing{h, 1.0f, 1}));
-  Vec3d sum = Vec3d::Zero();
-  double length = 0;
-  for (const LevelSegment& s : sets.segments) {
-    const double l = (s.b - s.a).norm();
-    sum += 0.5 * l * (s.a + s.b).cast<double>();
-    length += l;
+// Centres of the cross-section curves at heights lo and lo + step along `up` (length-
+// weighted means of the slice segments' midpoints), from one slicing pass. Works on
+// low-poly meshes, where vertex bands may be empty.
+std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float lo,
+                                    float step) {
+  const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, up, LevelSpacing{lo, step, 2}));
+  std::array<Vec3, 2> out;
+  for (uint32_t k = 0; k < 2; ++k) {
+    Vec3d sum = Vec3d::Zero();
+    double length = 0;
+    for (const LevelSegment& s : sets.level(k)) {
+      const double l = (s.b - s.a).norm();
+      sum += 0.5 * l * (s.a + s.b).cast<double>();
+      length += l;
+    }
+    out[k] = length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
   }
-  return length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
+  return out;
 }
 
 // Cross-sections near both ends of axis `a` (3 % of the extent in): how many separate
@@ -235,8 +244,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     forward = up.cross(lateral);
     // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
     const float h = frame.stature;
-    const Vec3 feet = section_centre(mesh, engine, up, lo + 0.02f * h);
-    const Vec3 shins = section_centre(mesh, engine, up, lo + 0.10f * h);
+    const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h);
     if ((feet - shins).dot(forward) < 0) forward = -forward;
     frame.forward_source = "feet";
   }
