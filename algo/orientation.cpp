@@ -50,21 +50,26 @@ std::vector<Vec3> sample_points(const Mesh& mesh) {
   return out;
 }
 
+float median_along(const std::vector<Vec3>& points, const Vec3& axis) {
+  std::vector<float> c(points.size());
+  for (size_t i = 0; i < points.size(); ++i) c[i] = axis.dot(points[i]);
+  auto mid = c.begin() + static_cast<long>(c.size() / 2);
+  std::nth_element(c.begin(), mid, c.end());
+  return *mid;
+}
+
 // Intersection over union of the occupancy grid of `points` (in the frame of the three
 // axes) with its mirror image across the plane axes[0] = median. High for the sagittal
-// plane of a body, low across its height.
+// plane of a body, low across its height. Occupancy, not counts, so a densely sampled or
+// crumpled patch weighs no more than its extent.
 double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
-  std::vector<float> c0(points.size());
   Aabb box;
   std::vector<Vec3> local(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     local[i] = Vec3(axes[0].dot(points[i]), axes[1].dot(points[i]), axes[2].dot(points[i]));
-    c0[i] = local[i].x();
     box.extend(local[i]);
   }
-  auto mid = c0.begin() + c0.size() / 2;
-  std::nth_element(c0.begin(), mid, c0.end());
-  const float plane = *mid;
+  const float plane = median_along(points, axes[0]);
   // Cubic cells sized by the largest extent, grid centred on the mirror plane.
   const float size = box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
   const float half_width = std::max(plane - box.lo.x(), box.hi.x() - plane);
@@ -210,6 +215,48 @@ Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
   return static_cast<float>(std::cos(best_angle)) * u + static_cast<float>(std::sin(best_angle)) * v;
 }
 
+// Position of the mirror plane along `lateral`: the median of the surface samples, moved
+// to the offset of best mirror symmetry within 15 % of stature. A large patch off to one
+// side (a crumpled noisy scan patch, a bag) pulls the median; the occupancy does not care.
+// One occupancy grid, planes tried at half-cell steps: mirroring across the plane at
+// half-cell h maps lateral cell i to h - 1 - i, and |mirror(A)| = |A|.
+float mirror_plane_offset(const std::vector<Vec3>& pts, const Vec3& lateral, const Vec3& up, float stature, int cells) {
+  const std::array<Vec3, 3> axes = {lateral, up.cross(lateral), up};
+  Aabb box;
+  std::vector<Vec3> local(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    local[i] = Vec3(axes[0].dot(pts[i]), axes[1].dot(pts[i]), axes[2].dot(pts[i]));
+    box.extend(local[i]);
+  }
+  const float size = box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
+  const int nx = static_cast<int>(box.extent().x() / size) + 1, ny = static_cast<int>(box.extent().y() / size) + 1,
+            nz = static_cast<int>(box.extent().z() / size) + 1;
+  std::vector<uint8_t> grid(static_cast<size_t>(nx) * ny * nz, 0);
+  auto index = [&](int ix, int iy, int iz) { return (static_cast<size_t>(iz) * ny + iy) * nx + ix; };
+  for (const Vec3& p : local)
+    grid[index(std::min(static_cast<int>((p.x() - box.lo.x()) / size), nx - 1),
+               std::min(static_cast<int>((p.y() - box.lo.y()) / size), ny - 1),
+               std::min(static_cast<int>((p.z() - box.lo.z()) / size), nz - 1))] = 1;
+  const size_t occupied = static_cast<size_t>(std::count(grid.begin(), grid.end(), 1));
+  const int centre = static_cast<int>(std::lround(2 * (median_along(pts, lateral) - box.lo.x()) / size));
+  const int reach = static_cast<int>(std::ceil(2 * 0.15f * stature / size));
+  auto iou = [&](int h) {
+    size_t both = 0;
+    for (int iz = 0; iz < nz; ++iz)
+      for (int iy = 0; iy < ny; ++iy)
+        for (int ix = std::max(0, h - nx); ix < std::min(nx, h); ++ix)
+          both += grid[index(ix, iy, iz)] & grid[index(h - 1 - ix, iy, iz)];
+    return static_cast<double>(both) / static_cast<double>(2 * occupied - both);
+  };
+  std::vector<double> score(2 * reach + 1);
+  tbb::parallel_for(0, 2 * reach + 1, [&](int i) { score[i] = iou(centre - reach + i); });
+  // Ties (a flat optimum) go to the plane nearest the median.
+  int best = reach;
+  for (int i = 0; i <= 2 * reach; ++i)
+    if (score[i] > score[best] || (score[i] == score[best] && std::abs(i - reach) < std::abs(best - reach))) best = i;
+  return box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * size;
+}
+
 }  // namespace
 
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& opt) {
@@ -253,14 +300,10 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   frame.rotation.row(0) = -frame.left.transpose();
   frame.rotation.row(1) = frame.forward.transpose();
   frame.rotation.row(2) = up.transpose();
-  // Origin: mirror plane (median lateral coordinate), median depth, floor.
-  std::vector<float> lateral(pts.size()), depth(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) lateral[i] = frame.left.dot(pts[i]), depth[i] = frame.forward.dot(pts[i]);
-  auto median = [](std::vector<float>& v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  frame.origin = median(lateral) * frame.left + median(depth) * frame.forward + lo * up;
+  // Origin: mirror plane (best symmetry near the median lateral coordinate), median
+  // depth, floor.
+  const float mirror = mirror_plane_offset(pts, frame.left, up, frame.stature, opt.symmetry_grid);
+  frame.origin = mirror * frame.left + median_along(pts, frame.forward) * frame.forward + lo * up;
   return frame;
 }
 

@@ -231,6 +231,41 @@ TEST(Engines, OpenClGivesTheSameFrame) {
   }
 }
 
+TEST(MirrorPlane, StaysOnTheBodyBesideALargeCrumpledPatch) {
+  // A finely zig-zagged sheet beside mh_male's right hip carries half as much surface area
+  // as the body: the median of the surface samples moves toward it, the mirror symmetry of
+  // the occupancy does not.
+  const Model& model = kModels[0];
+  const Mesh* original = load(model);
+  ASSERT_NE(original, nullptr) << model_path(model);
+  const BodyFrame clean = find_body_frame(*original, tbb_engine());
+  const float h = clean.stature;
+  Mesh mesh = *original;
+  double body_area = 0;
+  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) body_area += mesh.triangle_area(t);
+  // Sheet in the lateral-up plane 0.3 h right of the body's middle, 0.1 h wide and 0.3 h
+  // tall, folded every 0.002 h with amplitude 0.025 h (about 12x its flat area).
+  const Vec3 right = -clean.left, up = clean.up.vector();
+  const Vec3 corner = clean.to_input(Vec3(0.30f * h, 0, 0.45f * h));
+  constexpr int kFolds = 50, kRows = 10;
+  const uint32_t base = mesh.vertex_count();
+  for (int i = 0; i <= kFolds; ++i)
+    for (int k = 0; k <= kRows; ++k)
+      mesh.positions.push_back(corner + (0.1f * h * i / kFolds) * right + (0.3f * h * k / kRows) * up +
+                               ((i % 2) ? 0.025f * h : 0.0f) * clean.forward);
+  for (int i = 0; i < kFolds; ++i)
+    for (int k = 0; k < kRows; ++k) {
+      const uint32_t a = base + i * (kRows + 1) + k, b = a + 1, c = a + kRows + 1, d = c + 1;
+      mesh.triangles.push_back({a, c, d});
+      mesh.triangles.push_back({a, d, b});
+    }
+  double total = 0;
+  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) total += mesh.triangle_area(t);
+  ASSERT_GT(total, 1.5 * body_area);
+  const BodyFrame f = find_body_frame(mesh, tbb_engine());
+  EXPECT_NEAR(f.left.dot(f.origin - clean.origin), 0.0f, 0.01f * h);
+}
+
 TEST(BadShapes, EmptyAndFlatMeshesAreNotHumanoid) {
   EXPECT_THROW(find_body_frame(Mesh{}, tbb_engine()), NotHumanoidError);
   Mesh flat;
