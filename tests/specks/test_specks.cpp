@@ -1,0 +1,61 @@
+// drop_specks on pieces made of boxes: what is kept, what is dropped, and the vertex map.
+#include <gtest/gtest.h>
+
+#include "algo/specks.h"
+
+namespace bodyskel {
+namespace {
+
+// A closed box (8 vertices, 12 triangles) as a separate piece.
+void add_box(Mesh& m, const Vec3& lo, const Vec3& hi) {
+  const uint32_t b = m.vertex_count();
+  for (int i = 0; i < 8; ++i)
+    m.positions.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const uint32_t faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& f : faces) {
+    m.triangles.push_back({b + f[0], b + f[1], b + f[2]});
+    m.triangles.push_back({b + f[0], b + f[2], b + f[3]});
+  }
+}
+
+TEST(Specks, CrumbsGoAndTheVertexMapLeadsBack) {
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));       // body, diagonal ~1.87
+  add_box(m, Vec3(1, 1, 1), Vec3(1.02f, 1.02f, 1.02f));     // crumb far away
+  add_box(m, Vec3(0.4f, 0, 1), Vec3(0.5f, 0.1f, 1.1f));     // hand-sized (diag 0.17): kept
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.dropped_pieces, 1u);
+  EXPECT_EQ(p.dropped_vertices, 8u);
+  ASSERT_EQ(p.mesh.vertex_count(), 16u);
+  EXPECT_EQ(p.mesh.triangle_count(), 24u);
+  ASSERT_EQ(p.input_vertex.size(), 16u);
+  for (uint32_t v = 0; v < 16; ++v) EXPECT_EQ(p.mesh.positions[v], m.positions[p.input_vertex[v]]);
+  EXPECT_EQ(p.input_vertex[8], 16u);  // the hand's first vertex, after the dropped crumb
+}
+
+TEST(Specks, JudgedAgainstTheWholeBodyNotTheLargestShell) {
+  // Clothes as shells: the largest piece (trousers, diag ~1.0) is half the body (~1.9).
+  // A piece of diag 0.07 is over 5 % of the trousers but under 5 % of the body: a crumb.
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 0.9f));       // trousers
+  add_box(m, Vec3(0, 0, 0.85f), Vec3(0.4f, 0.3f, 1.6f));    // shirt, overlapping them
+  add_box(m, Vec3(0.1f, 0.1f, 1.55f), Vec3(0.3f, 0.3f, 1.8f));  // head, overlapping the shirt
+  add_box(m, Vec3(0.6f, 0, 0.5f), Vec3(0.64f, 0.04f, 0.54f));   // crumb beside the body
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.dropped_pieces, 1u);
+  EXPECT_EQ(p.mesh.vertex_count(), 24u);
+}
+
+TEST(Specks, NothingToDropLeavesTheMeshUncopied) {
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(1, 1, 1));
+  add_box(m, Vec3(2, 0, 0), Vec3(2.5f, 0.5f, 0.5f));
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.dropped_pieces, 0u);
+  EXPECT_TRUE(p.mesh.positions.empty());
+  EXPECT_TRUE(p.input_vertex.empty());
+  EXPECT_EQ(drop_specks(Mesh{}).dropped_pieces, 0u);  // empty input: nothing, no crash
+}
+
+}  // namespace
+}  // namespace bodyskel
