@@ -13,6 +13,9 @@ namespace bodyskel {
 namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
+// How far from the mirror plane (fraction of stature) a component the sweep did not link
+// to the legs may start and still count as body.
+constexpr float kUnlinkedOffCentre = 0.05f;
 constexpr int kLeft = 0, kRight = 1;
 
 Part arm_part(int side) { return side == kLeft ? Part::LeftArm : Part::RightArm; }
@@ -358,10 +361,13 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     seg.armpit_z[side] = boundary->z_lo;
   }
 
-  // Part of every kept region. Specks are gone before segmentation (algo/specks.h), so a
-  // component the sweep did not link to the legs is still body (a head above a shoulder
-  // level torn by holes and clothing seams): torso unless it is a leg or an arm.
+  // Part of every kept region. A component the sweep did not link to the legs is body when
+  // it starts near the mirror plane (a head above a shoulder level torn by holes and
+  // clothing seams: torso); off to the side it is something else (a prop, a loose shell)
+  // and gets no part.
   const auto& comps = run.sweep.components;
+  uint32_t body = kNone;  // the component the legs end up in
+  if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
   std::vector<std::vector<uint8_t>> region_part(n);
   for (uint32_t k = 0; k < n; ++k) {
     const PlaneSection& plane = run.planes[k];
@@ -370,6 +376,9 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       const uint32_t c = run.sweep.region_component[k][j];
       if (c == kNone) continue;
       const uint32_t owner = run.sweep.owner(c, k);
+      if (body != kNone && run.sweep.owner(c, n - 1) != body &&
+          std::abs(comps[owner].birth_centroid.x()) > kUnlinkedOffCentre * stature)
+        continue;
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
         if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
