@@ -1,11 +1,16 @@
 // Post-read cleanup: validate coordinates, weld coincident vertices, drop degenerate and
 // out-of-range triangles and unused vertices.
 //
-// Welding hashes vertices on a grid whose cells are 16x the weld distance, so a vertex
-// looks at one cell, rarely up to eight. It is greedy in file order: a vertex joins the
-// lowest-index earlier kept vertex within the distance, else it is kept itself; kept
-// vertices stay in first-occurrence order and keep their own position. The same greedy
-// rule, by brute force, is weld_map_reference (used by the tests).
+// Welding is greedy in file order: a vertex joins the lowest-index earlier kept vertex
+// within the distance, else it is kept itself; kept vertices stay in first-occurrence
+// order and keep their own position. The same greedy rule, by brute force, is
+// weld_map_reference (used by the tests). weld_map finds neighbours on a grid of cells
+// much larger than the distance, so a vertex usually looks at its own cell only, and
+// decides the rule in parallel (TBB): each cell's vertices in index order, all cells at
+// once, leaving to a sequential pass only the vertices whose earlier neighbours in other
+// cells could change their answer (rare). Where the distance is far above the point
+// spacing (crowded cells), a sequential pass over kept vertices does the whole weld. The
+// result does not depend on the thread count.
 #pragma once
 
 #include "core/mesh.h"
@@ -31,9 +36,8 @@ struct CleanupReport {
 // Cleans `m` in place as `opt` says and records welded/dropped counts in m.meta.
 // Throws InputError (naming m.meta.source_path) when a coordinate is NaN or infinite,
 // std::invalid_argument when opt.weld_tolerance is negative or not finite.
-// Parallel (TBB) except the weld's hash insertion, which is sequential to keep the
-// greedy first-occurrence rule. Leaves an empty mesh empty; deciding that "no
-// triangles" is an error is the caller's.
+// Parallel (TBB) but for the in-order compaction of triangles and vertices. Leaves an
+// empty mesh empty; deciding that "no triangles" is an error is the caller's.
 CleanupReport weld_and_clean(Mesh& m, const LoadOptions& opt);
 
 // For each vertex, the index of the kept vertex it merges into (itself when kept), by the

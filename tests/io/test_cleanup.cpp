@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <tbb/task_arena.h>
+
 #include <random>
 
 namespace bodyskel {
@@ -47,6 +49,79 @@ TEST(WeldMap, MatchesBruteForceReference) {
         EXPECT_GT(merged, 0u);  // the test data does exercise merging
       }
     }
+  }
+}
+
+// Inputs for the weld's harder paths, at distance d in the box [-1, 1]^3 (sparse for the
+// weld's grid, but for the last): short chains of points 0.9 d apart (each decision hangs
+// on the one before, across cells and out of index order), STL-like exact copies (six a
+// point) with some near copies, clusters of four points each within 0.6 d of the one
+// before, and a dense cloud (most points have a neighbour: crowded cells).
+std::vector<Vec3> chains(double d, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Vec3> pts;
+  for (int c = 0; c < 1000; ++c) {
+    const Vec3 start(u(rng), u(rng), u(rng)), dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+    for (int k = 0; k < 5; ++k) pts.push_back(start + float(0.9 * d * k) * dir);
+  }
+  return pts;
+}
+std::vector<Vec3> copies(double d, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Vec3> pts;
+  for (int c = 0; c < 3000; ++c) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    for (int k = 0; k < 6; ++k) pts.push_back(p);
+    if (c % 10 == 0) pts.push_back(p + float(0.5 * d) * Vec3(u(rng), u(rng), u(rng)).normalized());
+  }
+  return pts;
+}
+std::vector<Vec3> clusters(double d, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Vec3> pts;
+  for (int c = 0; c < 2500; ++c) {
+    Vec3 p(u(rng), u(rng), u(rng));
+    for (int k = 0; k < 4; ++k) pts.push_back(p += float(0.6 * d) * Vec3(u(rng), u(rng), u(rng)).normalized());
+  }
+  return pts;
+}
+std::vector<Vec3> dense(double d, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0, float(15 * d));
+  std::vector<Vec3> pts(5000);
+  for (Vec3& p : pts) p = Vec3(u(rng), u(rng), u(rng));
+  return pts;
+}
+
+TEST(WeldMap, HardCasesMatchBruteForceReference) {
+  const double d = 1e-3;
+  std::mt19937 rng(9);
+  for (auto make : {chains, copies, clusters, dense}) {
+    std::vector<Vec3> pts = make(d, rng);
+    std::shuffle(pts.begin(), pts.end(), rng);
+    const std::vector<uint32_t> fast = weld_map(pts, d);
+    ASSERT_EQ(fast, weld_map_reference(pts, d));
+    size_t merged = 0;
+    for (size_t i = 0; i < fast.size(); ++i) merged += fast[i] != i;
+    EXPECT_GT(merged, pts.size() / 10);  // the data does exercise merging
+    EXPECT_LT(merged, pts.size() - pts.size() / 20);
+  }
+}
+
+TEST(WeldMap, SameOnOneThreadAsOnAll) {
+  const double d = 1e-4;  // sparse for the grid at this size
+  std::mt19937 rng(4);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 12; ++i)
+    for (auto make : {chains, copies, clusters}) {
+      const std::vector<Vec3> part = make(d, rng);
+      pts.insert(pts.end(), part.begin(), part.end());
+    }
+  std::shuffle(pts.begin(), pts.end(), rng);
+  ASSERT_GT(pts.size(), 300000u);  // many chunks of the parallel passes
+  for (double distance : {0.0, d}) {
+    std::vector<uint32_t> serial;
+    tbb::task_arena(1).execute([&] { serial = weld_map(pts, distance); });
+    EXPECT_EQ(weld_map(pts, distance), serial) << "distance " << distance;
   }
 }
 
