@@ -5,9 +5,11 @@
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -145,11 +147,17 @@ float InsideTest::outside_fraction(const Vec3& a, const Vec3& b, int samples) co
   if (samples < 1)
     throw std::invalid_argument("InsideTest::outside_fraction: samples must be >= 1, got " +
                                 std::to_string(samples));
-  int outside = 0;
-  for (int i = 0; i < samples; ++i) {
-    const float s = samples == 1 ? 0.0f : float(i) / float(samples - 1);
-    outside += !inside(a + s * (b - a));
-  }
+  // The samples in parallel: the joint stage tests one bone at a time.
+  const int outside = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, samples, 1), 0,
+      [&](const tbb::blocked_range<int>& r, int count) {
+        for (int i = r.begin(); i != r.end(); ++i) {
+          const float s = samples == 1 ? 0.0f : float(i) / float(samples - 1);
+          count += !inside(a + s * (b - a));
+        }
+        return count;
+      },
+      std::plus<>());
   return float(outside) / float(samples);
 }
 

@@ -54,6 +54,7 @@ class InsideTest {
   bool inside(const Vec3& p) const;
   // Fraction of `samples` evenly spaced points on a -> b (end points included; one
   // sample is a itself) that are outside; 0 = the bone stays inside. samples >= 1.
+  // The samples are tested in parallel (TBB).
   float outside_fraction(const Vec3& a, const Vec3& b, int samples = 16) const;
   // inside() for many points, in parallel (TBB); 1 = inside.
   std::vector<uint8_t> inside_many(std::span<const Vec3> points) const;
