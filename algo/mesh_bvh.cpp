@@ -2,6 +2,7 @@
 
 #include "algo/triangle_queries.h"
 #include "core/error.h"
+#include "core/radix_sort.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/concurrent_vector.h>
@@ -372,40 +373,6 @@ uint32_t spread_bits(uint32_t v) {
   return v;
 }
 
-// Stable LSD radix sort of keys by their bits [32, 32 + bits), 10 bits a pass. Keys are
-// cut into fixed blocks (not one per thread): each block counts its digits, then writes
-// its keys in order at its own offsets, so the result is the one stable order on any
-// number of threads.
-void radix_sort_high_bits(std::vector<uint64_t>& keys, int bits) {
-  constexpr int kDigitBits = 10;
-  constexpr uint32_t kDigits = 1u << kDigitBits;
-  constexpr size_t kBlock = 1 << 15;
-  const size_t n = keys.size(), blocks = (n + kBlock - 1) / kBlock;
-  std::vector<uint64_t> tmp(n);
-  std::vector<uint32_t> offset(blocks * kDigits);
-  for (int shift = 32; shift < 32 + bits; shift += kDigitBits) {
-    auto digit = [shift](uint64_t k) { return static_cast<uint32_t>(k >> shift) & (kDigits - 1); };
-    auto block_end = [&](size_t b) { return std::min(n, (b + 1) * kBlock); };
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-      uint32_t* count = &offset[b * kDigits];
-      std::fill(count, count + kDigits, 0u);
-      for (size_t i = b * kBlock; i < block_end(b); ++i) ++count[digit(keys[i])];
-    });
-    uint32_t sum = 0;
-    for (uint32_t d = 0; d < kDigits; ++d)
-      for (size_t b = 0; b < blocks; ++b) {
-        const uint32_t c = offset[b * kDigits + d];
-        offset[b * kDigits + d] = sum;
-        sum += c;
-      }
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-      uint32_t* next = &offset[b * kDigits];
-      for (size_t i = b * kBlock; i < block_end(b); ++i) tmp[next[digit(keys[i])]++] = keys[i];
-    });
-    keys.swap(tmp);
-  }
-}
-
 // Linear BVH: triangles sorted by the Morton code of their centroids (the centre of their
 // vertices' box), then split top-down where the highest differing code bit of a range
 // flips. A range whose codes are all equal is coded again on its own centroids' box and
@@ -428,7 +395,7 @@ class MortonBuilder {
       for (uint32_t t = r.begin(); t != r.end(); ++t) keys_[t] = uint64_t(grid.code(centroid(t))) << 32 | t;
     });
     // Stable on keys made in triangle order: equal codes stay in triangle order.
-    radix_sort_high_bits(keys_, 3 * kMortonBits);
+    radix_sort_bits(keys_, 32, 3 * kMortonBits);
 
     std::vector<Task> tasks;
     const Child root = plan_top(0, n, 0, tasks);

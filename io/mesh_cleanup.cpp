@@ -1,6 +1,7 @@
 #include "io/mesh_cleanup.h"
 
 #include "core/error.h"
+#include "core/radix_sort.h"
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
@@ -108,40 +109,6 @@ class CellTable {
   size_t used_ = 0;
 };
 
-// Stable LSD radix sort of keys by their top `bits` bits, at most 11 a pass. Keys are cut
-// into fixed blocks (not one per thread), each counting its digits and then writing its
-// keys in order at its own offsets: the one stable order on any number of threads.
-void sort_by_top_bits(std::vector<uint64_t>& keys, int bits) {
-  constexpr int kMaxDigitBits = 11;
-  constexpr size_t kBlock = 1 << 15;
-  const int passes = (bits + kMaxDigitBits - 1) / kMaxDigitBits, digit_bits = (bits + passes - 1) / passes;
-  const uint32_t digits = 1u << digit_bits;
-  const size_t n = keys.size(), blocks = (n + kBlock - 1) / kBlock;
-  std::vector<uint64_t> tmp(n);
-  std::vector<uint32_t> offset(blocks * digits);
-  for (int shift = 64 - bits; shift < 64; shift += digit_bits) {
-    auto digit = [&](uint64_t k) { return static_cast<uint32_t>(k >> shift) & (digits - 1); };
-    auto block_end = [&](size_t b) { return std::min(n, (b + 1) * kBlock); };
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-      uint32_t* count = &offset[b * digits];
-      std::fill(count, count + digits, 0u);
-      for (size_t i = b * kBlock; i < block_end(b); ++i) ++count[digit(keys[i])];
-    });
-    uint32_t sum = 0;
-    for (uint32_t d = 0; d < digits; ++d)
-      for (size_t b = 0; b < blocks; ++b) {
-        const uint32_t c = offset[b * digits + d];
-        offset[b * digits + d] = sum;
-        sum += c;
-      }
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-      uint32_t* next = &offset[b * digits];
-      for (size_t i = b * kBlock; i < block_end(b); ++i) tmp[next[digit(keys[i])]++] = keys[i];
-    });
-    keys.swap(tmp);
-  }
-}
-
 // Every vertex by grid cell, built by all threads: the vertices sorted by the top bits of
 // their cell's hash (a bucket; about one cell each), in index order within a bucket, and
 // a directory to where each bucket starts. Cells whose buckets collide share them; the
@@ -156,7 +123,7 @@ class CellIndex {
       : keys_(std::move(keys)), bits_(std::clamp(int(std::bit_width(keys_.size())), 10, 32)),
         dir_((size_t(1) << bits_) + 1) {
     const size_t n = keys_.size();
-    sort_by_top_bits(keys_, bits_);  // stable: each bucket in index order
+    radix_sort_bits(keys_, 64 - bits_, bits_);  // stable: each bucket in index order
     // dir_[b] = the first position whose bucket is >= b.
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n + 1, kGrain), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t p = r.begin(); p < r.end(); ++p) {
