@@ -110,9 +110,9 @@ SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, u
       const double r = (p - node.position).norm();
       s += r, s2 += r * r;
     }
-  node.radius_mean = static_cast<float>(s / static_cast<double>(n));
-  node.radius_spread = static_cast<float>(
-      std::sqrt(std::max(0.0, s2 / static_cast<double>(n) - (s / static_cast<double>(n)) * (s / static_cast<double>(n)))));
+  const double mean = s / static_cast<double>(n);
+  node.radius_mean = static_cast<float>(mean);
+  node.radius_spread = static_cast<float>(std::sqrt(std::max(0.0, s2 / static_cast<double>(n) - mean * mean)));
   return node;
 }
 

@@ -237,8 +237,8 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
 // Labels every vertex from the regions of the planes: the triangles a region's loops run
 // through give their vertices its part (the nearest plane wins); the rest take the part of
 // a labelled mesh neighbour, round by round.
-void label_from_regions(const Mesh& mesh, const Csr& adjacency, const SweepRun& run, const std::vector<std::vector<uint8_t>>& region_part,
-                        std::vector<uint8_t>& part) {
+void label_from_regions(const Mesh& mesh, const Csr& adjacency, const SweepRun& run,
+                        const std::vector<std::vector<uint8_t>>& region_part, std::vector<uint8_t>& part) {
   const uint32_t nv = mesh.vertex_count();
   std::vector<float> best(nv, std::numeric_limits<float>::infinity());
   part.assign(nv, kNoPart);

@@ -298,7 +298,8 @@ TEST(PlaneBasis, IsRightHandedAndKeepsCanonicalAxes) {
   const PlaneBasis x = PlaneBasis::for_direction(-Vec3::UnitX());
   EXPECT_TRUE(x.e1.isApprox(Vec3::UnitY()));
   // Every axis direction too: y slices once got a zero first axis.
-  for (const Vec3& d : {Vec3(1, 2, 3), Vec3(-1, 0, 0.1f), Vec3(0, 0, -5), Vec3(0, 1, 0), Vec3(0, -2, 0), Vec3(1, 0, 0)}) {
+  for (const Vec3& d :
+       {Vec3(1, 2, 3), Vec3(-1, 0, 0.1f), Vec3(0, 0, -5), Vec3(0, 1, 0), Vec3(0, -2, 0), Vec3(1, 0, 0)}) {
     const PlaneBasis b = PlaneBasis::for_direction(d);
     EXPECT_NEAR(b.e1.norm(), 1, 1e-6);
     EXPECT_NEAR(b.e2.norm(), 1, 1e-6);
