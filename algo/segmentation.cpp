@@ -35,6 +35,15 @@ struct SweepRun {
     const SweepComponent& comp = sweep.components[c];
     return (comp.merge_plane == kNone ? spacing.count : comp.merge_plane) - comp.birth_plane;
   }
+  // Area of the regions on plane k whose component is `family` at that plane.
+  float family_area(uint32_t k, uint32_t family) const {
+    float area = 0;
+    for (size_t j = 0; j < planes[k].regions.size(); ++j) {
+      const uint32_t c = sweep.region_component[k][j];
+      if (c != kNone && sweep.owner(c, k) == family) area += planes[k].regions[j].area;
+    }
+    return area;
+  }
   // First plane at which a and b belong to one component; kNone if never.
   uint32_t join_plane(uint32_t a, uint32_t b) const {
     for (uint32_t k = std::max(sweep.components[a].birth_plane, sweep.components[b].birth_plane); k < spacing.count; ++k)
@@ -80,16 +89,8 @@ struct VerticalReading {
 // on the plane below): a skirt or coat hanging around the legs, not the crotch.
 bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
   if (k == 0 || k == kNone) return false;
-  const auto area_of = [&](uint32_t plane, uint32_t comp) {
-    float area = 0;
-    for (size_t j = 0; j < run.planes[plane].regions.size(); ++j) {
-      const uint32_t c = run.sweep.region_component[plane][j];
-      if (c != kNone && run.sweep.owner(c, plane) == run.sweep.owner(comp, plane))
-        area += run.planes[plane].regions[j].area;
-    }
-    return area;
-  };
-  const float leg_area = 0.5f * std::min(area_of(k - 1, a), area_of(k - 1, b));
+  const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
+                                         run.family_area(k - 1, run.sweep.owner(b, k - 1)));
   const PlaneSection& plane = run.planes[k];
   for (size_t j = 0; j < plane.regions.size(); ++j) {
     const uint32_t c = run.sweep.region_component[k][j];
@@ -185,15 +186,6 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     if (comps[c].birth_plane < comps[hand].birth_plane) hand = c;
   const float arm_span = opt.min_arm_length * stature / run.spacing.step;
   const float e2z = PlaneBasis::for_direction(dir).e2.z();
-  // Area of the hand's family of regions on plane k (owner at plane k is `family`).
-  auto family_area = [&](uint32_t k, uint32_t family) {
-    float area = 0;
-    for (size_t j = 0; j < run.planes[k].regions.size(); ++j) {
-      const uint32_t rc = run.sweep.region_component[k][j];
-      if (rc != kNone && run.sweep.owner(rc, k) == family) area += run.planes[k].regions[j].area;
-    }
-    return area;
-  };
   // The arm ends at the plane where a part of the body born well after the hand (not a
   // finger) joins it, or where its cross-section jumps to several times the largest it had
   // (the trunk's side reached without a merge event), or where it stops.
@@ -205,7 +197,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     for (uint32_t c = 0; c < comps.size() && !joined; ++c)
       joined = comps[c].birth_plane < k && run.sweep.owner(c, k) == family && run.sweep.owner(c, k - 1) != before &&
                static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span;
-    const float area = family_area(k, family);
+    const float area = run.family_area(k, family);
     const bool jumped = past_hand && arm_max_area > 0 && area > opt.trunk_area_jump * arm_max_area;
     // An arm whose cross-sections stop past the hand ran into a hole at the armpit too
     // large to bridge: it ends there.
