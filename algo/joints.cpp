@@ -203,16 +203,6 @@ Vec3 neck_from_slices(const Segmentation& seg, float head_top_z, float stature) 
   return Vec3(p.region_centroids[best_region].x(), p.region_centroids[best_region].y(), p.height);
 }
 
-// The chain a joint may slide along in the refinement.
-Part home_part(Joint j) {
-  switch (j) {
-    case Joint::LeftShoulder: case Joint::LeftElbow: case Joint::LeftWrist: case Joint::LeftHand: return Part::LeftArm;
-    case Joint::RightShoulder: case Joint::RightElbow: case Joint::RightWrist: case Joint::RightHand: return Part::RightArm;
-    case Joint::LeftHip: case Joint::LeftKnee: case Joint::LeftAnkle: case Joint::LeftFoot: return Part::LeftLeg;
-    case Joint::RightHip: case Joint::RightKnee: case Joint::RightAnkle: case Joint::RightFoot: return Part::RightLeg;
-    default: return Part::Torso;
-  }
-}
 
 // A bone is inside when its samples are; its ends are pulled in by 3 % of its length,
 // since some joints (head top) sit on the surface by definition.
@@ -244,11 +234,11 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
     return true;
   };
   auto candidates_for = [&](Joint j) {
-    // Candidates: the chain's nodes, and points part of the way to the nearest ones (a
-    // joint placed off the chain, like a hip lifted above the crotch cut, may need only a
-    // short step back toward it).
+    // Candidates: the nodes of the joint's own part's chain, and points part of the way to
+    // the nearest ones (a joint placed off the chain, like a hip lifted above the crotch
+    // cut, may need only a short step back toward it).
     std::vector<Vec3> candidates;
-    for (const SkeletonNode& n : sk[home_part(j)].nodes) candidates.push_back(n.position);
+    for (const SkeletonNode& n : sk[part_of_joint(j)].nodes) candidates.push_back(n.position);
     auto by_distance = [&](const Vec3& a, const Vec3& b) { return (a - J[j]).squaredNorm() < (b - J[j]).squaredNorm(); };
     std::sort(candidates.begin(), candidates.end(), by_distance);
     const size_t nodes = std::min<size_t>(candidates.size(), 4);

@@ -8,28 +8,14 @@
 
 namespace bodyskel {
 
-namespace {
-
-struct Limb {
-  Part part;
-  Joint root, middle, narrow;  // shoulder elbow wrist, hip knee ankle
-};
-
-constexpr Limb kLimbs[] = {
-    {Part::LeftArm, Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftWrist},
-    {Part::RightArm, Joint::RightShoulder, Joint::RightElbow, Joint::RightWrist},
-    {Part::LeftLeg, Joint::LeftHip, Joint::LeftKnee, Joint::LeftAnkle},
-    {Part::RightLeg, Joint::RightHip, Joint::RightKnee, Joint::RightAnkle},
-};
-
-}  // namespace
-
 void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, std::vector<uint8_t>& labels,
                        const LimbFleshOptions& opt) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
-  for (const Limb& limb : kLimbs) {
-    const uint8_t part = static_cast<uint8_t>(limb.part);
-    const Vec3 &a = joints[limb.root], &b = joints[limb.middle], &c = joints[limb.narrow];
+  for (int q = 1; q < kPartCount; ++q) {
+    const uint8_t part = static_cast<uint8_t>(q);
+    // Root, middle and narrow joint: shoulder elbow wrist, hip knee ankle.
+    const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
+    const Vec3 &a = joints[chain[0]], &b = joints[chain[1]], &c = joints[chain[2]];
     std::vector<float> near;
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
       if (labels[v] == part) {

@@ -20,7 +20,26 @@ constexpr std::array<int, kJointCount> kParents = {
 };
 constexpr std::array<std::string_view, kPartCount> kPartNames = {
     "torso", "left_arm", "right_arm", "left_leg", "right_leg"};
+// Limb chains, in Part order after the torso.
+constexpr Joint kLimbChains[kPartCount - 1][4] = {
+    {Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftWrist, Joint::LeftHand},
+    {Joint::RightShoulder, Joint::RightElbow, Joint::RightWrist, Joint::RightHand},
+    {Joint::LeftHip, Joint::LeftKnee, Joint::LeftAnkle, Joint::LeftFoot},
+    {Joint::RightHip, Joint::RightKnee, Joint::RightAnkle, Joint::RightFoot},
+};
 }  // namespace
+
+std::span<const Joint> limb_chain(Part p) {
+  if (p == Part::Torso) return {};
+  return kLimbChains[static_cast<int>(p) - 1];
+}
+
+Part part_of_joint(Joint j) {
+  for (int q = 1; q < kPartCount; ++q)
+    for (Joint c : kLimbChains[q - 1])
+      if (c == j) return static_cast<Part>(q);
+  return Part::Torso;
+}
 
 std::string_view part_name(Part p) { return kPartNames[static_cast<int>(p)]; }
 

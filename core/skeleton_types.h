@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace bodyskel {
@@ -29,6 +30,12 @@ std::string_view joint_name(Joint j);                      // "left_shoulder", .
 std::optional<Joint> joint_from_name(std::string_view name);
 std::optional<Joint> joint_parent(Joint j);                // none for the pelvis (root)
 Joint mirror_joint(Joint j);                               // left_x <-> right_x, others unchanged
+
+// The joints of a limb from its root to its end (shoulder elbow wrist hand, hip knee ankle
+// foot); empty for the torso.
+std::span<const Joint> limb_chain(Part p);
+// The limb whose chain holds j; the torso for the others (pelvis, chest, neck, head).
+Part part_of_joint(Joint j);
 
 // Joint positions in the input file's coordinates, indexed by Joint.
 struct JointPositions {

@@ -21,18 +21,6 @@ namespace {
 
 constexpr int kInfluenceCount = 16;  // joints with a child
 
-// Parts and the limb chain each owns; the torso owns no chain, it is what is left.
-std::span<const Joint> limb_chain(Part p) {
-  static constexpr Joint kChains[4][4] = {
-      {Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftWrist, Joint::LeftHand},
-      {Joint::RightShoulder, Joint::RightElbow, Joint::RightWrist, Joint::RightHand},
-      {Joint::LeftHip, Joint::LeftKnee, Joint::LeftAnkle, Joint::LeftFoot},
-      {Joint::RightHip, Joint::RightKnee, Joint::RightAnkle, Joint::RightFoot},
-  };
-  if (p == Part::Torso) return {};
-  return kChains[static_cast<int>(p) - 1];
-}
-
 bool in_chain(Part p, Joint j) {
   const auto chain = limb_chain(p);
   return std::find(chain.begin(), chain.end(), j) != chain.end();
