@@ -164,7 +164,8 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segment
 
 uint32_t nearest_axis_node(const PartSkeleton& s, const Vec3& p) {
   uint32_t best = 0;
-  for (uint32_t i = 1; i < s.axis_count(); ++i)
+  const size_t axis = s.axis_count();
+  for (uint32_t i = 1; i < axis; ++i)
     if ((s.nodes[i].position - p).squaredNorm() < (s.nodes[best].position - p).squaredNorm()) best = i;
   return best;
 }
@@ -182,7 +183,8 @@ std::vector<std::vector<Vec3>> CurveSkeleton::polylines() const {
   const PartSkeleton& torso = parts[static_cast<int>(Part::Torso)];
   for (int p = 0; p < kPartCount; ++p) {
     std::vector<Vec3> line;
-    for (size_t i = 0; i < parts[p].axis_count(); ++i) line.push_back(parts[p].nodes[i].position);
+    const size_t axis = parts[p].axis_count();
+    for (size_t i = 0; i < axis; ++i) line.push_back(parts[p].nodes[i].position);
     if (p != static_cast<int>(Part::Torso) && !torso.nodes.empty() && !line.empty())
       line.push_back(torso.nodes[attach[p]].position);
     if (line.size() > 1) out.push_back(std::move(line));

@@ -154,7 +154,7 @@ TEST(Synthetic, CurveSkeletonNodesLieInsideNearTheBones) {
     double sum = 0;
     int nodes = 0, outside = 0;
     for (const PartSkeleton& part : r.skeleton.parts)
-      for (size_t i = 0; i < part.axis_count(); ++i) {
+      for (size_t i = 0, axis = part.axis_count(); i < axis; ++i) {
         const SkeletonNode& node = part.nodes[i];
         float nearest = std::numeric_limits<float>::infinity();
         for (int j = 0; j < kJointCount; ++j)
