@@ -4,14 +4,6 @@
 
 namespace bodyskel {
 
-namespace {
-
-bool overlaps(const Aabb& a, const Aabb& b) {
-  return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
-}
-
-}  // namespace
-
 BodyPieces drop_specks(const Mesh& mesh, float relative_size) {
   const Components comps = connected_components(mesh);
   std::vector<Aabb> box(comps.count);
@@ -28,7 +20,7 @@ BodyPieces drop_specks(const Mesh& mesh, float relative_size) {
   for (bool grew = true; grew;) {
     grew = false;
     for (uint32_t c = 0; c < comps.count; ++c)
-      if (!in_body[c] && box[c].diagonal() >= piece_size && overlaps(body, box[c])) {
+      if (!in_body[c] && box[c].diagonal() >= piece_size && body.overlaps(box[c])) {
         body.extend(box[c].lo), body.extend(box[c].hi);
         in_body[c] = grew = true;
       }

@@ -58,6 +58,8 @@ struct Aabb {
   Vec3 extent() const { return hi - lo; }
   float diagonal() const { return extent().norm(); }
   Vec3 center() const { return 0.5f * (lo + hi); }
+  // Closed boxes: touching counts.
+  bool overlaps(const Aabb& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
 };
 
 struct Mesh {

@@ -325,9 +325,7 @@ std::vector<uint8_t> BodyField::dominant_parts(std::span<const Vec3> points) con
     box.extend(lo + cell * idx);
     box.extend(lo + cell * (idx + Vec3::Ones()));
     for (size_t i = 0; i < shape_.primitives.size(); ++i) {
-      Aabb b = shape_.primitives[i].sublevel_box(level);
-      if ((b.lo.array() <= box.hi.array()).all() && (b.hi.array() >= box.lo.array()).all())
-        lists[c].push_back(uint16_t(i));
+      if (shape_.primitives[i].sublevel_box(level).overlaps(box)) lists[c].push_back(uint16_t(i));
     }
   });
   std::vector<uint8_t> parts(points.size(), kNoPart);
