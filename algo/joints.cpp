@@ -2,9 +2,8 @@
 
 #include "algo/inside_test.h"
 #include "core/error.h"
+#include "core/line_fit.h"
 #include "core/segment.h"
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -46,48 +45,23 @@ struct Chain {
   }
 };
 
-// A straight line fitted to points (principal axis through their mean).
-struct Line {
-  Vec3 point = Vec3::Zero(), dir = Vec3::UnitZ();
-  // The point of the line where coordinate `axis` equals `value` (the line's own point
-  // when it runs across that axis).
-  Vec3 at(int axis, float value) const {
-    if (std::abs(dir[axis]) < 1e-3f) return point;
-    return point + (value - point[axis]) / dir[axis] * dir;
-  }
-  Vec3 at_height(float z) const { return at(2, z); }
-};
-
 // Line through the first run of consecutive chain nodes (from the end point) whose
 // coordinate `axis` lies in [lo, hi]: a limb's chain can come back into the window past
 // its root (shoulder-cap isolines of a T-pose arm), and those nodes are no part of the
 // limb's axis. A line along `axis` through the nearest node when fewer than two qualify.
-Line fit_line(const Chain& chain, float lo, float hi, int axis = 2) {
+Line chain_line(const Chain& chain, float lo, float hi, int axis = 2) {
   std::vector<Vec3> pts;
   for (size_t i = 0; i < chain.size(); ++i) {
     const bool in = chain.node(i)[axis] >= lo && chain.node(i)[axis] <= hi;
     if (in) pts.push_back(chain.node(i));
     else if (!pts.empty()) break;
   }
-  Line line;
-  line.dir = Vec3::Unit(axis);
-  if (pts.size() < 2) {
-    const float mid = 0.5f * (lo + hi);
-    size_t best = 0;
-    for (size_t i = 1; i < chain.size(); ++i)
-      if (std::abs(chain.node(i)[axis] - mid) < std::abs(chain.node(best)[axis] - mid)) best = i;
-    line.point = chain.node(best);
-    return line;
-  }
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& p : pts) mean += p;
-  mean /= static_cast<float>(pts.size());
-  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
-  for (const Vec3& p : pts) cov += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
-  line.point = mean;
-  line.dir = eig.eigenvectors().col(2);
-  return line;
+  if (const std::optional<Line> line = fit_line(pts)) return *line;
+  const float mid = 0.5f * (lo + hi);
+  size_t best = 0;
+  for (size_t i = 1; i < chain.size(); ++i)
+    if (std::abs(chain.node(i)[axis] - mid) < std::abs(chain.node(best)[axis] - mid)) best = i;
+  return Line{chain.node(best), Vec3::Unit(axis)};
 }
 
 // Node size, median-filtered over 3 so one ragged isoline is no minimum.
@@ -140,7 +114,7 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
     // whole rings) at the shoulder boundary.
     const float bx = seg.shoulder_boundary_x[side], out = side == kRight ? 1.0f : -1.0f;
     const float a = bx + out * 0.04f * stature, b = bx + out * 0.2f * stature;
-    j.root = fit_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
+    j.root = chain_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
   }
   // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.
   const Vec3 straight = j.root + opt.elbow_fraction * (j.narrow - j.root);
@@ -155,10 +129,10 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, fl
   // Hip joint: hip_above_crotch straight above the thigh's axis at the crotch (the femoral
   // head sits at about 0.53 H, the crotch at about 0.48 H); straight up, since following a
   // thigh tilted by bent knees would leave the body.
-  const Line thigh = fit_line(leg, crotch - 0.18f * stature, crotch - 0.01f * stature);
+  const Line thigh = chain_line(leg, crotch - 0.18f * stature, crotch - 0.01f * stature);
   j.root = thigh.at_height(crotch) + Vec3(0, 0, opt.hip_above_crotch * stature);
   // Ankle: on the shank's axis at ankle height (malleoli at about 0.04-0.05 H).
-  const Line shank = fit_line(leg, floor + 0.08f * stature, floor + 0.22f * stature);
+  const Line shank = chain_line(leg, floor + 0.08f * stature, floor + 0.22f * stature);
   j.narrow = shank.at_height(floor + opt.ankle_height * stature);
   // Knee: the chain at the middle height, which follows a bent knee.
   const Vec3 straight = j.root + opt.knee_fraction * (j.narrow - j.root);
