@@ -1,5 +1,6 @@
 #include "algo/limb_flesh.h"
 
+#include "core/line_fit.h"
 #include "core/segment.h"
 
 #include <tbb/parallel_for.h>
@@ -8,14 +9,39 @@
 
 namespace bodyskel {
 
-void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, std::vector<uint8_t>& labels,
-                       const LimbFleshOptions& opt) {
+namespace {
+
+struct Bone {
+  Vec3 a, b;
+};
+
+// The upper bone a -> b moved onto the line through the limb's round axis nodes along it
+// (see LimbFleshOptions); the bone itself when too few qualify.
+Bone flesh_axis(const PartSkeleton& limb, const Bone& bone, const LimbFleshOptions& opt) {
+  std::vector<Vec3> nodes;
+  for (size_t i = 0, n = limb.axis_count(); i < n; ++i) {
+    const SkeletonNode& node = limb.nodes[i];
+    const float t = nearest_on_segment(node.position, bone.a, bone.b).t;
+    if (t >= opt.axis_from && t <= opt.axis_to && node.radius_spread < opt.max_spread * node.radius_mean)
+      nodes.push_back(node.position);
+  }
+  if (nodes.size() < opt.min_axis_nodes) return bone;
+  const std::optional<Line> line = fit_line(nodes);
+  if (!line) return bone;
+  return {line->project(bone.a), line->project(bone.b)};
+}
+
+}  // namespace
+
+void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
+                       std::vector<uint8_t>& labels, const LimbFleshOptions& opt) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   for (int q = 1; q < kPartCount; ++q) {
     const uint8_t part = static_cast<uint8_t>(q);
     // Root, middle and narrow joint: shoulder elbow wrist, hip knee ankle.
     const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
-    const Vec3 &a = joints[chain[0]], &b = joints[chain[1]], &c = joints[chain[2]];
+    const Bone upper = flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt);
+    const Vec3 &a = upper.a, &b = upper.b, &c = joints[chain[2]];
     std::vector<float> near;
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
       if (labels[v] == part) {

@@ -9,10 +9,18 @@
 //  - a torso vertex inside the capsule joins the limb;
 //  - a limb vertex outside it, on the root half of that bone and nearer to it than to the
 //    next bone (elbow -> wrist, knee -> ankle), returns to the torso.
-// Vertices of other parts and kNoPart are left alone. Measured on synthetic bodies against
-// the generator's flesh labels (2026-12-12): 87-90 % -> 94-99 % agreement.
+// Vertices of other parts and kNoPart are left alone.
+//
+// The capsule's axis is the limb's own: the bone's ends projected onto the line through the
+// limb's round curve-skeleton isolines along that bone. A shoulder or hip 1 % of stature
+// off the flesh's axis (the joints place them by height and by rules, not by the flesh)
+// would tilt and shift the capsule by as much and hand a band of the shoulder cap or the
+// groin to the wrong side. Measured on synthetic bodies against the generator's flesh
+// labels (2026-12-13, 12 bodies, T / A / arms down): planar cuts 87-90 %, capsule on the
+// bones 93.6-99.1 % (mean 96.5), capsule on the fitted axes 97.3-98.6 % (mean 98.0).
 #pragma once
 
+#include "algo/curve_skeleton.h"
 #include "core/mesh.h"
 #include "core/skeleton_types.h"
 
@@ -29,11 +37,23 @@ struct LimbFleshOptions {
   float tolerance = 1.3f;
   float radius_from = 0.1f;
   float radius_to = 0.4f;
+  // The axis: a line through the limb's axis nodes (CurveSkeleton) that project onto
+  // [axis_from, axis_to] of the bone and whose isolines are round (radius_spread below
+  // max_spread of radius_mean: a hole or a clothing seam makes an isoline ragged and its
+  // centroid drift), when at least min_axis_nodes qualify; otherwise the bone itself (an
+  // A-pose arm cut at the armpit keeps only a few upper-arm nodes, too few for a
+  // direction). Default 0.15-0.7 keeps clear of the root cap and of the elbow or knee
+  // bend; at the default 60 isolines a whole upper arm or thigh holds 9-12.
+  float axis_from = 0.15f;
+  float axis_to = 0.7f;
+  float max_spread = 0.1f;
+  size_t min_axis_nodes = 6;
 };
 
 // `labels` (one Part or kNoPart per vertex of `canonical`) is updated in place. `joints`
-// are in the same (canonical) frame. TBB-parallel over vertices, limbs one after another.
-void follow_limb_flesh(const Mesh& canonical, const JointPositions& joints, std::vector<uint8_t>& labels,
-                       const LimbFleshOptions& options = {});
+// and `skeleton` are in the same (canonical) frame. TBB-parallel over vertices, limbs one
+// after another.
+void follow_limb_flesh(const Mesh& canonical, const JointPositions& joints, const CurveSkeleton& skeleton,
+                       std::vector<uint8_t>& labels, const LimbFleshOptions& options = {});
 
 }  // namespace bodyskel

@@ -85,7 +85,7 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   r.canonical_joints = joints.joints;
   for (int j = 0; j < kJointCount; ++j) r.joints.position[j] = r.frame.to_input(joints.joints.position[j]);
   r.bones_outside = joints.bones_outside;
-  follow_limb_flesh(canonical, joints.joints, r.segmentation.vertex_part);
+  follow_limb_flesh(canonical, joints.joints, r.skeleton, r.segmentation.vertex_part);
   clock.lap("joints");
 
   if (pieces.dropped_pieces) to_input_vertices(r, pieces, mesh.vertex_count());

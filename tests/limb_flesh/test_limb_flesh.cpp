@@ -1,5 +1,6 @@
 // follow_limb_flesh on a hand-built arm: a tube of radius 0.1 around the bone shoulder
-// (0,0,0) -> elbow (1,0,0) -> wrist (2,0,0), plus single probe vertices around its root.
+// (0,0,0) -> elbow (1,0,0) -> wrist (2,0,0), plus single probe vertices around its root;
+// curve-skeleton nodes on the tube's axis where a test needs them.
 #include <gtest/gtest.h>
 
 #include "algo/limb_flesh.h"
@@ -16,6 +17,7 @@ struct Arm {
   Mesh mesh;  // positions only: the pass reads no triangles
   std::vector<uint8_t> labels;
   JointPositions joints;
+  CurveSkeleton skeleton;  // no nodes unless a test adds them: the capsule stays on the bone
   uint32_t add(const Vec3& p, uint8_t label) {
     mesh.positions.push_back(p);
     labels.push_back(label);
@@ -37,6 +39,32 @@ Arm tube_arm() {
   return a;
 }
 
+// Arm nodes on the tube's axis at x = 0.025, 0.075, ... (count of them, clear of the
+// window's ends), closed rings of radius 0.1 with the given spread.
+void add_axis_nodes(Arm& a, int count, float spread) {
+  for (int i = 1; i <= count; ++i) {
+    SkeletonNode n;
+    n.position = Vec3(0.05f * static_cast<float>(i) - 0.025f, 0, 0);
+    n.closed = true;
+    n.pieces = 1;
+    n.radius_mean = 0.1f;
+    n.radius_spread = spread;
+    a.skeleton.parts[static_cast<int>(Part::LeftArm)].nodes.push_back(n);
+  }
+}
+
+// Shoulder and elbow 0.06 off the tube's axis (+y), a torso probe 0.11 from the axis on
+// the other side: within 1.3 x 0.1 of the axis, 0.17 from the bone.
+struct OffAxisArm {
+  Arm arm = tube_arm();
+  uint32_t probe = 0;
+  OffAxisArm() {
+    arm.joints[Joint::LeftShoulder] = Vec3(0, 0.06f, 0);
+    arm.joints[Joint::LeftElbow] = Vec3(1, 0.06f, 0);
+    probe = arm.add(Vec3(0.3f, -0.11f, 0), kTorso);
+  }
+};
+
 TEST(LimbFlesh, MovesTheBoundaryToTheCapsule) {
   Arm a = tube_arm();
   const uint32_t cap = a.add(Vec3(-0.05f, 0.1f, 0), kTorso);        // over the shoulder joint: arm flesh
@@ -44,7 +72,7 @@ TEST(LimbFlesh, MovesTheBoundaryToTheCapsule) {
   const uint32_t trapezius = a.add(Vec3(0.1f, 0, 0.4f), kArm);      // cut to the arm, off the capsule
   const uint32_t forearm = a.add(Vec3(1.5f, 0.3f, 0), kArm);        // nearer the forearm bone
   const uint32_t leg = a.add(Vec3(0.2f, 0.05f, 0), kLeg);           // another part: untouched
-  follow_limb_flesh(a.mesh, a.joints, a.labels);
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
   EXPECT_EQ(a.labels[cap], kArm);
   EXPECT_EQ(a.labels[chest], kTorso);
   EXPECT_EQ(a.labels[trapezius], kTorso);
@@ -60,8 +88,34 @@ TEST(LimbFlesh, RadiusFollowsTheLimbAndTheTolerance) {
     const uint32_t probe = a.add(Vec3(0.2f, 0, 0.12f), kTorso);
     LimbFleshOptions opt;
     opt.tolerance = tolerance;
-    follow_limb_flesh(a.mesh, a.joints, a.labels, opt);
+    follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels, opt);
     EXPECT_EQ(a.labels[probe], tolerance > 1.2f ? kArm : kTorso) << tolerance;
+  }
+}
+
+TEST(LimbFlesh, CapsuleFollowsTheAxisNodesNotTheJoints) {
+  OffAxisArm off;
+  Arm& a = off.arm;
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  EXPECT_EQ(a.labels[off.probe], kTorso);  // no nodes: the capsule on the shifted bone
+  add_axis_nodes(a, 14, 0.0f);            // to 0.675: the window 0.15 .. 0.7 holds 11
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  EXPECT_EQ(a.labels[off.probe], kArm);
+  for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(a.labels[v], kArm) << v;
+}
+
+TEST(LimbFlesh, RaggedOrTooFewNodesLeaveTheCapsuleOnTheBone) {
+  {
+    OffAxisArm off;
+    add_axis_nodes(off.arm, 14, 0.011f);  // spread above 10 % of the radius
+    follow_limb_flesh(off.arm.mesh, off.arm.joints, off.arm.skeleton, off.arm.labels);
+    EXPECT_EQ(off.arm.labels[off.probe], kTorso);
+  }
+  {
+    OffAxisArm off;
+    add_axis_nodes(off.arm, 8, 0.0f);  // to 0.375: five in the window, six needed
+    follow_limb_flesh(off.arm.mesh, off.arm.joints, off.arm.skeleton, off.arm.labels);
+    EXPECT_EQ(off.arm.labels[off.probe], kTorso);
   }
 }
 
@@ -69,7 +123,7 @@ TEST(LimbFlesh, LimbWithoutVerticesLeavesLabelsAlone) {
   Arm a = tube_arm();
   for (uint8_t& l : a.labels) l = kTorso;  // no arm vertex to measure a radius from
   const std::vector<uint8_t> before = a.labels;
-  follow_limb_flesh(a.mesh, a.joints, a.labels);
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
   EXPECT_EQ(a.labels, before);
 }
 

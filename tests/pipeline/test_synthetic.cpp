@@ -118,9 +118,9 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     const double fraction = label_agreement(body, r);
     // The segmentation issue asks for 97 %. The generator gives the deltoid to the arm and
     // the buttocks to the leg (flesh of the nearest primitive); the paper's planar cuts
-    // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to the
-    // limbs' capsules: measured 2026-12-12 94-99 % (A 96-99, T 94-95, down 94-95). This
-    // guards the level reached.
+    // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to
+    // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.3-98.6 %,
+    // on 28 more (seeds 100-109, three poses) 95.7-98.4 %, mean 97.7 %.
     EXPECT_GE(fraction, 0.93) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
                    std::to_string(fraction));
