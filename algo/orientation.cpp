@@ -141,6 +141,9 @@ bool two_feet_at_one_end(std::pair<int, int> ends) {
   return ends.first != ends.second && (ends.first == 2 || ends.second == 2);
 }
 
+// Up to this ratio of the two longest extents, either may be the stature (see detect_up).
+constexpr float kSpanOverStature = 1.3f;
+
 SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::vector<Vec3>& pts,
                      const OrientationOptions& opt, std::string& source) {
   const Aabb box = bounds(mesh);
@@ -149,10 +152,12 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] > ext[b]; });
   int up = order[0];
   std::pair<int, int> ends = end_sections(mesh, engine, box, up);
-  // Arm span is about the stature, so a T-pose can be as wide as tall. Then the up axis
-  // is the one with two feet at one end and a head at the other (the arm span has a hand
-  // at each end); failing that, the one across which the body is not mirror-symmetric.
-  if (ext[order[0]] < 1.15f * ext[order[1]]) {
+  // Arm span is about the stature, so a T-pose can be as wide as tall, or wider: up to
+  // 1.15 x on the generator's long-armed bodies, more with spread fingers. Then the up
+  // axis is the one with two feet at one end and a head at the other (the arm span has a
+  // hand at each end); failing that, the one across which the body is not
+  // mirror-symmetric. Standing bodies with lowered arms are over twice as tall as wide.
+  if (ext[order[0]] < kSpanOverStature * ext[order[1]]) {
     const std::pair<int, int> other = end_sections(mesh, engine, box, order[1]);
     if (two_feet_at_one_end(other) && !two_feet_at_one_end(ends)) {
       up = order[1];

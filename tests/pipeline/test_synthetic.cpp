@@ -83,6 +83,30 @@ TEST(Synthetic, MixedSetWithArtefactsAccuracy) {
   EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
 }
 
+// Mean joint error of an extraction against the generator's joints, in stature (the
+// mixed sets measure about 0.011).
+float mean_joint_error(const SyntheticBody& body, const ExtractResult& r) {
+  float sum = 0;
+  for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - body.joints.position[j]).norm();
+  return sum / static_cast<float>(kJointCount) / r.frame.stature;
+}
+
+TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
+  // Long arms in a T-pose span more than 1.15 x the stature: the arm span is the longest
+  // extent, and the up axis must come from the feet, not from the extents.
+  BodyParams params = random_body_params(2, RandomBodyOptions{.pose = Pose::T});
+  params.arms = 0.36f;
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(params, gen);
+  const Aabb box = bounds(body.mesh);
+  ASSERT_GT(box.extent().x(), 1.15f * box.extent().y()) << "the body must be wider than tall for this test";
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_EQ(r.frame.up.axis, Axis::Y);
+  EXPECT_EQ(r.frame.up.sign, 1);
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 // Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
 // `artefacts` are given.
 template <typename Check>
