@@ -123,7 +123,8 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
   return j;
 }
 
-LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, float stature, const JointOptions& opt) {
+// `sole`: the leg's lowest point, the floor for its ankle height.
+LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float sole, float stature, const JointOptions& opt) {
   LimbJoints j;
   const float crotch = seg.crotch_z;
   // Hip joint: hip_above_crotch straight above the thigh's axis at the crotch (the femoral
@@ -132,8 +133,8 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float floor, fl
   const Line thigh = chain_line(leg, crotch - 0.18f * stature, crotch - 0.01f * stature);
   j.root = thigh.at_height(crotch) + Vec3(0, 0, opt.hip_above_crotch * stature);
   // Ankle: on the shank's axis at ankle height (malleoli at about 0.04-0.05 H).
-  const Line shank = chain_line(leg, floor + 0.08f * stature, floor + 0.22f * stature);
-  j.narrow = shank.at_height(floor + opt.ankle_height * stature);
+  const Line shank = chain_line(leg, sole + 0.08f * stature, sole + 0.22f * stature);
+  j.narrow = shank.at_height(sole + opt.ankle_height * stature);
   // Knee: the chain at the middle height, which follows a bent knee.
   const Vec3 straight = j.root + opt.knee_fraction * (j.narrow - j.root);
   j.middle = leg.at(leg.arc_of(straight));
@@ -266,15 +267,13 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
                          const InsideTest* inside, const JointOptions& opt) {
   JointResult out;
   JointPositions& J = out.joints;
-  float floor = std::numeric_limits<float>::infinity();
-  for (const Vec3& p : mesh.positions) floor = std::min(floor, p.z());
   const Chain torso(sk[Part::Torso]);
   const Chain arms[2] = {Chain(sk[Part::LeftArm]), Chain(sk[Part::RightArm])};
   const Chain legs[2] = {Chain(sk[Part::LeftLeg]), Chain(sk[Part::RightLeg])};
 
   for (int side : {kLeft, kRight}) {
     const LimbJoints arm = arm_joints(arms[side], seg, side, stature, opt);
-    const LimbJoints leg = leg_joints(legs[side], seg, floor, stature, opt);
+    const LimbJoints leg = leg_joints(legs[side], seg, seg.sole_z[side], stature, opt);
     const bool left = side == kLeft;
     J[left ? Joint::LeftShoulder : Joint::RightShoulder] = arm.root;
     J[left ? Joint::LeftElbow : Joint::RightElbow] = arm.middle;

@@ -276,10 +276,19 @@ uint32_t extreme_vertex(const Mesh& mesh, const std::vector<uint8_t>& part, Part
 }
 
 // The toe: the most forward vertex among the lowest few percent of the leg.
-uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, float floor, float stature) {
+// The lowest point of a part's vertices (+inf when it has none).
+float lowest_z(const Mesh& mesh, const std::vector<uint8_t>& part, Part p) {
+  float z = std::numeric_limits<float>::infinity();
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if (part[v] == static_cast<uint8_t>(p)) z = std::min(z, mesh.positions[v].z());
+  return z;
+}
+
+// The foremost vertex of a leg within 4 % of the stature of its sole.
+uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, float sole, float stature) {
   uint32_t best = kNone;
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
-    if (part[v] == static_cast<uint8_t>(leg) && mesh.positions[v].z() < floor + 0.04f * stature &&
+    if (part[v] == static_cast<uint8_t>(leg) && mesh.positions[v].z() < sole + 0.04f * stature &&
         (best == kNone || mesh.positions[v].y() > mesh.positions[best].y()))
       best = v;
   return best;
@@ -404,7 +413,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     const Vec3 outward = side == kRight ? Vec3(Vec3::UnitX()) : Vec3(-Vec3::UnitX());
     const Vec3 tip_dir = seg.arm_method[side] == ArmMethod::Vertical ? Vec3(-Vec3::UnitZ()) : outward;
     seg.hand_tip[side] = extreme_vertex(mesh, seg.vertex_part, arm_part(side), tip_dir);
-    seg.foot_tip[side] = foot_tip(mesh, seg.vertex_part, leg_part(side), floor, stature);
+    seg.sole_z[side] = lowest_z(mesh, seg.vertex_part, leg_part(side));
+    seg.foot_tip[side] = foot_tip(mesh, seg.vertex_part, leg_part(side), seg.sole_z[side], stature);
     if (seg.hand_tip[side] == kNone || seg.foot_tip[side] == kNone)
       throw NotHumanoidError("segmentation", std::string("the ") + (side == kLeft ? "left" : "right") +
                                                  (seg.hand_tip[side] == kNone ? " arm" : " leg") +

@@ -77,6 +77,8 @@ struct Segmentation {
   uint32_t head_top = 0;
   // Critical heights (canonical z).
   float crotch_z = 0;
+  float sole_z[2] = {0, 0};            // left, right: each leg's lowest point (a foot
+                                       // lifted off the floor, a shorter leg, has its own)
   float armpit_z[2] = {0, 0};          // left, right: armpit cut, or the arm's underside at
                                        // the shoulder boundary (lateral arms)
   float shoulder_boundary_x[2] = {0, 0};  // left, right (lateral arms), canonical x

@@ -107,6 +107,25 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
+  // A left leg 10 % longer stands on the floor; the right foot hangs 4 % of the stature
+  // above it. Its foot tip, ankle and foot come from its own sole, not the floor.
+  BodyParams params = random_body_params(6, RandomBodyOptions{.pose = Pose::A});
+  params.asymmetric_limb = Limb::LeftLeg;
+  params.asymmetry_length = 1.1f;
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(params, gen);
+  const float h = bounds(body.mesh).extent().y();
+  ASSERT_GT(body.joints[Joint::RightAnkle].y() - body.joints[Joint::LeftAnkle].y(), 0.03f * h);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  const uint32_t tip = r.segmentation.foot_tip[1];
+  EXPECT_EQ(r.segmentation.vertex_part[tip], static_cast<uint8_t>(Part::RightLeg));
+  for (Joint j : {Joint::RightAnkle, Joint::RightFoot, Joint::LeftAnkle})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.03f * h) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 // Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
 // `artefacts` are given.
 template <typename Check>
