@@ -172,6 +172,9 @@ struct LateralBoundary {
   float z_lo = 0, z_hi = 0;  // height range of the arm's cross-section just outside it
 };
 
+// Planes past the hand before the lateral sweep tests for the trunk's jump in area.
+constexpr size_t kMinArmPlanes = 3;
+
 // Lateral sweep from one side's extreme inward: the plane where the hand's component is
 // joined by a part of the body born well after it (not a finger) is the shoulder
 // boundary.
@@ -187,9 +190,12 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
   const float arm_span = opt.min_arm_length * stature / run.spacing.step;
   const float e2z = PlaneBasis::for_direction(dir).e2.z();
   // The arm ends at the plane where a part of the body born well after the hand (not a
-  // finger) joins it, or where its cross-section jumps to several times the largest it had
-  // (the trunk's side reached without a merge event), or where it stops.
-  float arm_max_area = 0;
+  // finger) joins it, or where its cross-section jumps to several times the median it had
+  // past the hand (the trunk's side reached without a merge event), or where it stops.
+  // The median, not the largest so far: where the trunk's side is reached over two or
+  // three planes (clothes over the shoulder, a trunk widest at the armpit), each plane
+  // grows by less than the jump, and the largest-so-far grows along with it.
+  std::vector<float> arm_areas;  // past the hand
   for (uint32_t k = comps[hand].birth_plane + 1; k < run.spacing.count; ++k) {
     const uint32_t family = run.sweep.owner(hand, k), before = run.sweep.owner(hand, k - 1);
     const bool past_hand = static_cast<float>(k - comps[hand].birth_plane) >= arm_span;
@@ -198,12 +204,17 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
       joined = comps[c].birth_plane < k && run.sweep.owner(c, k) == family && run.sweep.owner(c, k - 1) != before &&
                static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span;
     const float area = run.family_area(k, family);
-    const bool jumped = past_hand && arm_max_area > 0 && area > opt.trunk_area_jump * arm_max_area;
+    bool jumped = false;
+    if (arm_areas.size() >= kMinArmPlanes) {
+      std::vector<float> sorted = arm_areas;
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+      jumped = area > opt.trunk_area_jump * sorted[sorted.size() / 2];
+    }
     // An arm whose cross-sections stop past the hand ran into a hole at the armpit too
     // large to bridge: it ends there.
     const bool ended = past_hand && area == 0;
     if (!joined && !jumped && !ended) {
-      arm_max_area = std::max(arm_max_area, area);
+      if (past_hand) arm_areas.push_back(area);
       continue;
     }
     LateralBoundary b;

@@ -43,9 +43,12 @@ struct SegmentationOptions {
   // An arm reaches at least this far (fraction of stature) from its tip to the armpit.
   float min_arm_length = 0.08f;
   // In the lateral sweep, the trunk is reached when the arm's cross-section grows past
-  // this many times the largest it had (a lateral slice of the trunk is some twenty times
-  // an arm's).
-  float trunk_area_jump = 4.0f;
+  // this many times its median past the hand (a lateral slice of the trunk is some twenty
+  // times an arm's; an upper arm with its deltoid about twice the arm's median). Default
+  // 5; measured 2026-12-13 on 60 T-pose bodies (mean core error 0.95 % at 5, 0.94 % at 4,
+  // 0.97 % at 6; largest-so-far at 4: 1.04 %), and 4 triggers one plane early in the
+  // sleeved real T-pose.
+  float trunk_area_jump = 5.0f;
   // Lateral (T-pose) arms take the trunk beyond the shoulder boundary down to this
   // fraction of stature below the arm's underside at the boundary.
   float armpit_margin = 0.02f;
