@@ -107,6 +107,22 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, TPoseShouldersUnderClothesShells) {
+  // A shirt and sleeves as separate overlapping shells: the lateral sweep reaches the
+  // trunk's side over a few planes, with no merge event. The shoulders stayed 4-6 % of
+  // stature medial when the jump was measured against the largest section so far;
+  // measured 2026-12-13 within 0.8 %.
+  for (uint64_t seed : {11u, 8u}) {
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    gen.artefacts.shells = true;
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::T}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j) << " seed " << seed;
+  }
+}
+
 TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
   // A left leg 10 % longer stands on the floor; the right foot hangs 4 % of the stature
   // above it. Its foot tip, ankle and foot come from its own sole, not the floor.
