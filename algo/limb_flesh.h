@@ -31,7 +31,8 @@ namespace bodyskel {
 
 struct LimbFleshOptions {
   // The capsule's radius: this factor times the median distance from the bone of the
-  // limb's vertices that project onto [radius_from, radius_to] of the bone's length.
+  // limb's vertices that project onto [radius_from, radius_to] of the bone's length,
+  // weighted by vertex area (core/mesh.h), so a densely meshed patch does not pull it.
   // Default 1.3 over 0.1-0.4: the upper third of a thigh or upper arm is its thickest, and
   // the flesh there bulges past the median (deltoid, gluteus).
   float tolerance = 1.3f;

@@ -14,7 +14,7 @@ constexpr uint8_t kTorso = static_cast<uint8_t>(Part::Torso), kArm = static_cast
                   kLeg = static_cast<uint8_t>(Part::LeftLeg);
 
 struct Arm {
-  Mesh mesh;  // positions only: the pass reads no triangles
+  Mesh mesh;  // the tube is triangulated (vertex areas weigh the radius); probes are loose points
   std::vector<uint8_t> labels;
   JointPositions joints;
   CurveSkeleton skeleton;  // no nodes unless a test adds them: the capsule stays on the bone
@@ -35,6 +35,12 @@ Arm tube_arm() {
     for (int k = 0; k < 16; ++k) {
       const float phi = 2 * static_cast<float>(M_PI) * k / 16;
       a.add(Vec3(0.05f * i, 0.1f * std::cos(phi), 0.1f * std::sin(phi)), kArm);
+    }
+  for (uint32_t i = 0; i + 1 < 39; ++i)
+    for (uint32_t k = 0; k < 16; ++k) {
+      const uint32_t p = 16 * i + k, q = 16 * i + (k + 1) % 16;
+      a.mesh.triangles.push_back({p, q, q + 16});
+      a.mesh.triangles.push_back({p, q + 16, p + 16});
     }
   return a;
 }
@@ -117,6 +123,27 @@ TEST(LimbFlesh, RaggedOrTooFewNodesLeaveTheCapsuleOnTheBone) {
     follow_limb_flesh(off.arm.mesh, off.arm.joints, off.arm.skeleton, off.arm.labels);
     EXPECT_EQ(off.arm.labels[off.probe], kTorso);
   }
+}
+
+TEST(LimbFlesh, RadiusIsWeighedByAreaNotByVertexCount) {
+  // A finely meshed bump at distance 0.15 over a small patch of the window, with more
+  // vertices than the tube has there: by count the median radius would be 0.15 (capsule
+  // 0.195), by area it stays 0.1 (capsule 0.13). A torso probe at 0.17 tells which.
+  Arm a = tube_arm();
+  constexpr int kBump = 30;
+  const uint32_t base = a.mesh.vertex_count();
+  for (int i = 0; i <= kBump; ++i)
+    for (int k = 0; k <= kBump; ++k)
+      a.add(Vec3(0.25f + 0.002f * i, 0.002f * k - 0.03f, 0.15f), kArm);
+  for (uint32_t i = 0; i < kBump; ++i)
+    for (uint32_t k = 0; k < kBump; ++k) {
+      const uint32_t p = base + i * (kBump + 1) + k;
+      a.mesh.triangles.push_back({p, p + kBump + 1, p + 1});
+      a.mesh.triangles.push_back({p + 1, p + kBump + 1, p + kBump + 2});
+    }
+  const uint32_t probe = a.add(Vec3(0.3f, 0, -0.17f), kTorso);
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  EXPECT_EQ(a.labels[probe], kTorso);
 }
 
 TEST(LimbFlesh, LimbWithoutVerticesLeavesLabelsAlone) {
