@@ -374,9 +374,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   }
 
   // Part of every kept region. A component the sweep did not link to the legs is body when
-  // it starts near the mirror plane (a head above a shoulder level torn by holes and
-  // clothing seams: torso); off to the side it is something else (a prop, a loose shell)
-  // and gets no part.
+  // it starts near the mirror plane, or where its region lies there (a head above a
+  // shoulder level torn by holes and clothing seams: torso, even when the pieces of a torn
+  // shoulder it merged with started off to the side); off to the side it is something
+  // else (a prop, a loose shell) and gets no part.
   const auto& comps = run.sweep.components;
   uint32_t body = kNone;  // the component the legs end up in
   if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
@@ -389,7 +390,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       if (c == kNone) continue;
       const uint32_t owner = run.sweep.owner(c, k);
       if (body != kNone && run.sweep.owner(c, n - 1) != body &&
-          std::abs(comps[owner].birth_centroid.x()) > kUnlinkedOffCentre * stature)
+          std::abs(comps[owner].birth_centroid.x()) > kUnlinkedOffCentre * stature &&
+          std::abs(plane.regions[j].centroid.x()) > kUnlinkedOffCentre * stature)
         continue;
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
