@@ -48,7 +48,10 @@ struct Chain {
 // Line through the first run of consecutive chain nodes (from the end point) whose
 // coordinate `axis` lies in [lo, hi]: a limb's chain can come back into the window past
 // its root (shoulder-cap isolines of a T-pose arm), and those nodes are no part of the
-// limb's axis. A line along `axis` through the nearest node when fewer than two qualify.
+// limb's axis. A line along `axis` through the node nearest the window's middle when
+// fewer than two qualify, or when the fit runs more across `axis` than along it (nodes of
+// isolines torn by holes and clothing shells: extrapolated to a coordinate, such a line
+// lands far off the body).
 Line chain_line(const Chain& chain, float lo, float hi, int axis = 2) {
   std::vector<Vec3> pts;
   for (size_t i = 0; i < chain.size(); ++i) {
@@ -56,7 +59,7 @@ Line chain_line(const Chain& chain, float lo, float hi, int axis = 2) {
     if (in) pts.push_back(chain.node(i));
     else if (!pts.empty()) break;
   }
-  if (const std::optional<Line> line = fit_line(pts)) return *line;
+  if (const std::optional<Line> line = fit_line(pts); line && std::abs(line->dir[axis]) >= 0.5f) return *line;
   const float mid = 0.5f * (lo + hi);
   size_t best = 0;
   for (size_t i = 1; i < chain.size(); ++i)

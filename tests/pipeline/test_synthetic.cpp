@@ -142,6 +142,27 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+// Every artefact on every body at once. Seed 6 holds a T-pose whose shirt, collar hole
+// and head shell cut the neck's sections away (the head, unlinked to the legs, merged
+// into a torn shoulder piece off the mirror plane and lost its torso label: "no
+// cross-section between the armpits and the head top"), and one whose arm nodes, torn
+// by its sleeve, fitted a line across the arm (shoulder 95 % of stature off). Measured
+// 2026-12-13: 30/30, mean core 1.33 %, worst body 2.23 %.
+TEST(Synthetic, EveryArtefactOnEveryBody) {
+  ArchiveOptions archive;
+  archive.count = 30;
+  archive.seed = 6;
+  archive.random_frame = true;
+  archive.gen.target_triangles = 30000;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 1.0f;
+  archive.format = "obj";
+  const nlohmann::json summary = score_archive(archive);
+  EXPECT_EQ(summary["scored"], 30) << summary.dump();
+  EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
+  EXPECT_LE(summary["worst_core"].get<double>(), 3.5) << summary.dump();
+}
+
 // Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
 // `artefacts` are given.
 template <typename Check>
