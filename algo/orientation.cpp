@@ -115,11 +115,21 @@ std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engi
   return out;
 }
 
-// Cross-sections near both ends of axis `a` (3 % of the extent in): how many separate
-// regions each plane shows, not counting crumbs under a tenth of the largest. Regions,
-// not mesh pieces: shoes or clothes as separate shells, a hole, or a densely scanned
-// patch do not change what a slice through two feet shows.
-std::pair<int, int> end_sections(const Mesh& mesh, const LevelSetEngine& engine, const Aabb& box, int a) {
+// Cross-sections near both ends of an axis: how many separate regions each plane shows,
+// not counting crumbs under a tenth of the largest, and the largest one's area.
+struct EndSections {
+  std::array<int, 2> regions{};    // low end, high end
+  std::array<float, 2> largest{};  // area of the largest region
+  bool two_feet_at_one_end() const {
+    return regions[0] != regions[1] && (regions[0] == 2 || regions[1] == 2);
+  }
+  float area() const { return largest[0] + largest[1]; }
+};
+
+// End sections of axis `a`, 3 % of the extent in. Regions, not mesh pieces: shoes or
+// clothes as separate shells, a hole, or a densely scanned patch do not change what a
+// slice through two feet shows.
+EndSections end_sections(const Mesh& mesh, const LevelSetEngine& engine, const Aabb& box, int a) {
   const float extent = box.hi[a] - box.lo[a];
   const Vec3 dir = Vec3::Unit(a);
   const LevelSpacing spacing{box.lo[a] + 0.03f * extent, 0.94f * extent, 2};
@@ -127,22 +137,23 @@ std::pair<int, int> end_sections(const Mesh& mesh, const LevelSetEngine& engine,
   options.min_circularity = 0;  // a noisy scan's foot outline is ragged, but still a foot
   const std::vector<PlaneSection> planes = build_cross_sections(
       engine.compute(LevelSetQuery::slices(mesh, dir, spacing)), PlaneBasis::for_direction(dir), extent, options);
-  auto count = [](const PlaneSection& plane) {
-    float largest = 0;
-    for (const Region& r : plane.regions)
+  EndSections out;
+  for (int end = 0; end < 2; ++end) {
+    const std::vector<Region>& regions = planes[end].regions;
+    float& largest = out.largest[end];
+    for (const Region& r : regions)
       if (r.kept) largest = std::max(largest, r.area);
-    return static_cast<int>(std::count_if(plane.regions.begin(), plane.regions.end(),
-                                          [&](const Region& r) { return r.kept && r.area >= 0.1f * largest; }));
-  };
-  return {count(planes[0]), count(planes[1])};
-}
-
-bool two_feet_at_one_end(std::pair<int, int> ends) {
-  return ends.first != ends.second && (ends.first == 2 || ends.second == 2);
+    out.regions[end] = static_cast<int>(
+        std::count_if(regions.begin(), regions.end(), [&](const Region& r) { return r.kept && r.area >= 0.1f * largest; }));
+  }
+  return out;
 }
 
 // Up to this ratio of the two longest extents, either may be the stature (see detect_up).
 constexpr float kSpanOverStature = 1.3f;
+// End sections this many times larger along one axis than along the other mark it as
+// the stature's (see detect_up).
+constexpr float kEndAreaRatio = 3.0f;
 
 SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::vector<Vec3>& pts,
                      const OrientationOptions& opt, std::string& source) {
@@ -151,30 +162,35 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::
   std::array<int, 3> order = {0, 1, 2};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] > ext[b]; });
   int up = order[0];
-  std::pair<int, int> ends = end_sections(mesh, engine, box, up);
+  EndSections ends = end_sections(mesh, engine, box, up);
   // Arm span is about the stature, so a T-pose can be as wide as tall, or wider: up to
   // 1.15 x on the generator's long-armed bodies, more with spread fingers. Then the up
   // axis is the one with two feet at one end and a head at the other (the arm span has a
-  // hand at each end); failing that, the one across which the body is not
-  // mirror-symmetric. Standing bodies with lowered arms are over twice as tall as wide.
+  // hand at each end); failing that (feet together, or fused by a skirt or shoe shells),
+  // the one whose end sections are much the larger (a head and feet against two sets of
+  // finger tips); failing that, the one across which the body is not mirror-symmetric.
+  // Standing bodies with lowered arms are over twice as tall as wide.
   if (ext[order[0]] < kSpanOverStature * ext[order[1]]) {
-    const std::pair<int, int> other = end_sections(mesh, engine, box, order[1]);
-    if (two_feet_at_one_end(other) && !two_feet_at_one_end(ends)) {
-      up = order[1];
-      ends = other;
-    } else if (two_feet_at_one_end(ends) == two_feet_at_one_end(other)) {
+    const EndSections other = end_sections(mesh, engine, box, order[1]);
+    bool swap = false;
+    if (other.two_feet_at_one_end() != ends.two_feet_at_one_end()) {
+      swap = other.two_feet_at_one_end();
+    } else if (std::max(ends.area(), other.area()) > kEndAreaRatio * std::min(ends.area(), other.area())) {
+      swap = other.area() > ends.area();
+    } else {
       auto axis = [](int i) { return Vec3(Vec3::Unit(i)); };
       const double sym0 = mirror_symmetry(pts, {axis(order[0]), axis(order[1]), axis(order[2])}, opt.symmetry_grid);
       const double sym1 = mirror_symmetry(pts, {axis(order[1]), axis(order[0]), axis(order[2])}, opt.symmetry_grid);
-      if (sym0 > sym1) {
-        up = order[1];
-        ends = other;
-      }
+      swap = sym0 > sym1;
+    }
+    if (swap) {
+      up = order[1];
+      ends = other;
     }
   }
   // Sign: two feet at the bottom, one head at the top.
   source = "geometry";
-  if (two_feet_at_one_end(ends)) return SignedAxis{static_cast<Axis>(up), ends.first == 2 ? 1 : -1};
+  if (ends.two_feet_at_one_end()) return SignedAxis{static_cast<Axis>(up), ends.regions[0] == 2 ? 1 : -1};
   if (mesh.meta.declared_up && static_cast<int>(mesh.meta.declared_up->axis) == up) {
     source = "file";
     return *mesh.meta.declared_up;

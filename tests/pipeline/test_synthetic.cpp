@@ -142,25 +142,31 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
-// Every artefact on every body at once. Seed 6 holds a T-pose whose shirt, collar hole
-// and head shell cut the neck's sections away (the head, unlinked to the legs, merged
-// into a torn shoulder piece off the mirror plane and lost its torso label: "no
-// cross-section between the armpits and the head top"), and one whose arm nodes, torn
-// by its sleeve, fitted a line across the arm (shoulder 95 % of stature off). Measured
-// 2026-12-13: 30/30, mean core 1.33 %, worst body 2.23 %.
+// Every artefact on every body at once (30k triangles, any frame). Seed 6 holds a T-pose
+// whose shirt, collar hole and head shell cut the neck's sections away (the head,
+// unlinked to the legs, merged into a torn shoulder piece off the mirror plane and lost
+// its torso label: "no cross-section between the armpits and the head top"), and one
+// whose arm nodes, torn by its sleeve, fitted a line across the arm (shoulder 95 % of
+// stature off); seed 10's body 17 is a T-pose as wide as tall whose feet show one
+// section, read lying on its side by the mirror-symmetry fallback. The bodies of an
+// archive do not depend on its count: the first 25 and 18 hold them. Measured
+// 2026-12-13: all scored, mean core 1.33 % (seed 6, 30 bodies) and 1.40 % (seed 10),
+// worst body 2.28 %.
 TEST(Synthetic, EveryArtefactOnEveryBody) {
-  ArchiveOptions archive;
-  archive.count = 30;
-  archive.seed = 6;
-  archive.random_frame = true;
-  archive.gen.target_triangles = 30000;
-  archive.gen.artefacts = Artefacts::all();
-  archive.artefact_probability = 1.0f;
-  archive.format = "obj";
-  const nlohmann::json summary = score_archive(archive);
-  EXPECT_EQ(summary["scored"], 30) << summary.dump();
-  EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
-  EXPECT_LE(summary["worst_core"].get<double>(), 3.5) << summary.dump();
+  for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}}) {
+    ArchiveOptions archive;
+    archive.count = count;
+    archive.seed = seed;
+    archive.random_frame = true;
+    archive.gen.target_triangles = 30000;
+    archive.gen.artefacts = Artefacts::all();
+    archive.artefact_probability = 1.0f;
+    archive.format = "obj";
+    const nlohmann::json summary = score_archive(archive);
+    EXPECT_EQ(summary["scored"], count) << "seed " << seed << ": " << summary.dump();
+    EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << "seed " << seed << ": " << summary.dump();
+    EXPECT_LE(summary["worst_core"].get<double>(), 3.5) << "seed " << seed << ": " << summary.dump();
+  }
 }
 
 // Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
