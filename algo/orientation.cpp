@@ -2,6 +2,7 @@
 
 #include "algo/cross_sections.h"
 #include "core/error.h"
+#include "core/radix_sort.h"
 
 #include <tbb/parallel_for.h>
 
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -17,21 +19,24 @@ namespace bodyskel {
 
 namespace {
 
-// Enough points to see the gross shape.
-constexpr size_t kMaxSamples = 40000;
+// Area samples per mesh: enough to see the gross shape, and to cover every voxel of the
+// grid below.
+constexpr size_t kAreaSamples = 40000;
+// Voxels along the bounding box's diagonal for the surface points.
+constexpr float kVoxelsPerDiagonal = 256.0f;
 
-// Points spread evenly over the surface by area (about kMaxSamples), so that a densely
-// scanned patch weighs what its area does, not what its vertex count does, in the medians,
-// the spread and the symmetry grid. Deterministic: a triangle gets a point each time the
-// running area passes another quantum, placed by the R2 low-discrepancy sequence.
-std::vector<Vec3> sample_points(const Mesh& mesh) {
+// About kAreaSamples points spread over the surface by area: a densely scanned patch
+// weighs what its area does, not what its vertex count does. Deterministic: a triangle
+// gets a point each time the running area passes another quantum, placed by the R2
+// low-discrepancy sequence.
+std::vector<Vec3> area_samples(const Mesh& mesh) {
   std::vector<double> area(mesh.triangle_count());
   tbb::parallel_for(uint32_t(0), mesh.triangle_count(), [&](uint32_t t) { area[t] = mesh.triangle_area(t); });
   double total = 0;
   for (double a : area) total += a;
-  const double quantum = total / static_cast<double>(kMaxSamples);
+  const double quantum = total / static_cast<double>(kAreaSamples);
   std::vector<Vec3> out;
-  out.reserve(kMaxSamples + mesh.triangles.size() / 64);
+  out.reserve(kAreaSamples + mesh.triangles.size() / 64);
   double running = 0;
   size_t emitted = 0;
   for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
@@ -47,6 +52,41 @@ std::vector<Vec3> sample_points(const Mesh& mesh) {
     }
   }
   if (out.empty()) out = mesh.positions;  // all triangles degenerate
+  return out;
+}
+
+// The surface as one point per occupied voxel (its centre): the voxels the mesh's
+// vertices or the area samples fall in. A crumpled noisy patch, whose area can be ten
+// times its extent, weighs its extent, not its area, in the medians, the spread and the
+// symmetry grid: with area samples alone such a patch took most of them and turned the
+// mirror plane by 90 degrees. Deterministic.
+struct SurfacePoints {
+  std::vector<Vec3> area;    // area_samples
+  std::vector<Vec3> voxels;  // one per occupied voxel
+};
+
+std::vector<Vec3> voxel_points(const Mesh& mesh, const std::vector<Vec3>& samples) {
+  const Aabb box = bounds(mesh);  // holds the samples too: they lie on its triangles
+  const float voxel = std::max(box.diagonal() / kVoxelsPerDiagonal, 1e-30f);
+  std::array<uint64_t, 3> n;
+  for (int k = 0; k < 3; ++k) n[k] = static_cast<uint64_t>(box.extent()[k] / voxel) + 1;
+  const size_t nv = mesh.positions.size();
+  std::vector<uint64_t> keys(nv + samples.size());
+  tbb::parallel_for(size_t(0), keys.size(), [&](size_t i) {
+    const Vec3& p = i < nv ? mesh.positions[i] : samples[i - nv];
+    std::array<uint64_t, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = std::min(n[k] - 1, static_cast<uint64_t>(std::max(0.0f, p[k] - box.lo[k]) / voxel));
+    keys[i] = (c[2] * n[1] + c[1]) * n[0] + c[0];
+  });
+  radix_sort_bits(keys, 0, std::max(1, static_cast<int>(std::bit_width(n[0] * n[1] * n[2]))));
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<Vec3> out(keys.size());
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const uint64_t k = keys[i];
+    const Vec3 cell(static_cast<float>(k % n[0]), static_cast<float>((k / n[0]) % n[1]),
+                    static_cast<float>(k / (n[0] * n[1])));
+    out[i] = box.lo + voxel * (cell + Vec3::Constant(0.5f));
+  }
   return out;
 }
 
@@ -155,8 +195,9 @@ constexpr float kSpanOverStature = 1.3f;
 // the stature's (see detect_up).
 constexpr float kEndAreaRatio = 3.0f;
 
-SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::vector<Vec3>& pts,
+SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const SurfacePoints& surface,
                      const OrientationOptions& opt, std::string& source) {
+  const std::vector<Vec3>& pts = surface.voxels;
   const Aabb box = bounds(mesh);
   const Vec3 ext = box.extent();
   std::array<int, 3> order = {0, 1, 2};
@@ -197,8 +238,8 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const std::
   }
   // Last resort: torso, arms and head put more of the surface above mid-height than below.
   double mean = 0;
-  for (const Vec3& p : pts) mean += p[up];
-  mean /= static_cast<double>(std::max<size_t>(1, pts.size()));
+  for (const Vec3& p : surface.area) mean += p[up];
+  mean /= static_cast<double>(std::max<size_t>(1, surface.area.size()));
   return SignedAxis{static_cast<Axis>(up), mean >= 0.5 * (box.lo[up] + box.hi[up]) ? 1 : -1};
 }
 
@@ -287,13 +328,16 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     if (!p.allFinite())
       throw InputError(mesh.meta.source_path.empty() ? "(mesh)" : mesh.meta.source_path,
                        "a vertex has a NaN or infinite coordinate");
-  const std::vector<Vec3> pts = sample_points(mesh);
+  SurfacePoints surface;
+  surface.area = area_samples(mesh);
+  surface.voxels = voxel_points(mesh, surface.area);
+  const std::vector<Vec3>& pts = surface.voxels;
   BodyFrame frame;
   if (opt.up) {
     frame.up = *opt.up;
     frame.up_source = "override";
   } else {
-    frame.up = detect_up(mesh, engine, pts, opt, frame.up_source);
+    frame.up = detect_up(mesh, engine, surface, opt, frame.up_source);
   }
   const Vec3 up = frame.up.vector();
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;

@@ -148,12 +148,13 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // its torso label: "no cross-section between the armpits and the head top"), and one
 // whose arm nodes, torn by its sleeve, fitted a line across the arm (shoulder 95 % of
 // stature off); seed 10's body 17 is a T-pose as wide as tall whose feet show one
-// section, read lying on its side by the mirror-symmetry fallback. The bodies of an
-// archive do not depend on its count: the first 25 and 18 hold them. Measured
-// 2026-12-13: all scored, mean core 1.33 % (seed 6, 30 bodies) and 1.40 % (seed 10),
-// worst body 2.28 %.
+// section, read lying on its side by the mirror-symmetry fallback; seed 14's body 3 has
+// a crumpled dense patch that took most area samples and turned the mirror plane by 90
+// degrees. The bodies of an archive do not depend on its count: the first 25, 18 and 4
+// hold them. Measured 2026-12-13: all scored, mean core 1.32 % (seed 6, 30 bodies),
+// 1.39 % (10), 1.35 % (14); worst 2.48 %.
 TEST(Synthetic, EveryArtefactOnEveryBody) {
-  for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}}) {
+  for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}}) {
     ArchiveOptions archive;
     archive.count = count;
     archive.seed = seed;
