@@ -135,22 +135,37 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
   return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
 }
 
-// Centres of the cross-section curves at heights lo and lo + step along `up` (length-
-// weighted means of the slice segments' midpoints), from one slicing pass. Works on
-// low-poly meshes, where vertex bands may be empty.
+// Centres of the body's cross-sections at heights lo and lo + step along `up`, from one
+// slicing pass: the area-weighted mean of the regions' centroids (area, not curve length:
+// a crumpled noisy contour, a densely meshed shoe, is many times longer than its
+// outline). Where a plane has no closed region (a low-poly or torn mesh), the
+// length-weighted mean of its slice segments.
 std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float lo,
-                                    float step) {
+                                    float step, float stature) {
   const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, up, LevelSpacing{lo, step, 2}));
+  const PlaneBasis basis = PlaneBasis::for_direction(up);
+  CrossSectionOptions options;
+  options.min_circularity = 0;  // a noisy scan's foot outline is ragged, but still a foot
+  const std::vector<PlaneSection> planes = build_cross_sections(sets, basis, stature, options);
   std::array<Vec3, 2> out;
   for (uint32_t k = 0; k < 2; ++k) {
-    Vec3d sum = Vec3d::Zero();
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    double area = 0;
+    for (const Region& r : planes[k].regions)
+      if (r.kept) sum += static_cast<double>(r.area) * r.centroid.cast<double>(), area += r.area;
+    if (area > 0) {
+      const Vec2 c = (sum / area).cast<float>();
+      out[k] = c.x() * basis.e1 + c.y() * basis.e2 + planes[k].value * up;
+      continue;
+    }
+    Vec3d curve = Vec3d::Zero();
     double length = 0;
     for (const LevelSegment& s : sets.level(k)) {
       const double l = (s.b - s.a).norm();
-      sum += 0.5 * l * (s.a + s.b).cast<double>();
+      curve += 0.5 * l * (s.a + s.b).cast<double>();
       length += l;
     }
-    out[k] = length > 0 ? Vec3((sum / length).cast<float>()) : Vec3(Vec3::Zero());
+    out[k] = length > 0 ? Vec3((curve / length).cast<float>()) : Vec3(Vec3::Zero());
   }
   return out;
 }
@@ -356,7 +371,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     forward = up.cross(lateral);
     // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
     const float h = frame.stature;
-    const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h);
+    const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
     if ((feet - shins).dot(forward) < 0) forward = -forward;
     frame.forward_source = "feet";
   }
