@@ -44,6 +44,15 @@ struct SweepRun {
     }
     return area;
   }
+  // Whether a region of `family` on plane k was closed across a gap (a hole there).
+  bool family_torn(uint32_t k, uint32_t family) const {
+    for (size_t j = 0; j < planes[k].regions.size(); ++j) {
+      const uint32_t c = sweep.region_component[k][j];
+      if (c != kNone && sweep.owner(c, k) == family && planes[k].loops[planes[k].regions[j].loops[0]].gap_closed)
+        return true;
+    }
+    return false;
+  }
   // First plane at which a and b belong to one component; kNone if never.
   uint32_t join_plane(uint32_t a, uint32_t b) const {
     for (uint32_t k = std::max(sweep.components[a].birth_plane, sweep.components[b].birth_plane); k < spacing.count; ++k)
@@ -76,6 +85,7 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
 struct VerticalReading {
   uint32_t leg[2] = {kNone, kNone};
   uint32_t crotch_plane = kNone;
+  uint32_t legs_join_plane = kNone;  // where the sweep joined the legs (<= crotch_plane)
   uint32_t arm[2] = {kNone, kNone};
   // Why the legs were not found (empty when they were), and whether a garment hiding the
   // crotch could explain it: one section at the floor, or legs merging far too low.
@@ -107,6 +117,22 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
   return false;
 }
 
+// The crotch plane for legs a and b that join at plane `join`. A hole at the crotch tears
+// the sections through it into arcs that the gap closing may join across the hole (legs
+// already merged) or close on themselves (still apart): the hole hides which, and the
+// sweep joins the legs at the bottom of the torn planes, up to a hole's radius below the
+// crotch. The crotch is then read at the middle of the torn planes around the join (at
+// most `reach` planes either side). Without torn sections there, the join itself.
+uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t reach) {
+  if (join == kNone || !run.family_torn(join, run.sweep.owner(a, join))) return join;
+  uint32_t lo = join, hi = join;
+  while (hi + 1 < run.spacing.count && hi - join < reach && run.family_torn(hi + 1, run.sweep.owner(a, hi + 1))) ++hi;
+  while (lo > 0 && join - lo < reach &&
+         (run.family_torn(lo - 1, run.sweep.owner(a, lo - 1)) || run.family_torn(lo - 1, run.sweep.owner(b, lo - 1))))
+    --lo;
+  return (lo + hi + 1) / 2;
+}
+
 VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
   VerticalReading r;
   const uint32_t n = run.spacing.count;
@@ -135,7 +161,9 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   }
   r.leg[side_of(comps[a].birth_centroid.x())] = a;
   r.leg[side_of(comps[b].birth_centroid.x())] = b;
-  r.crotch_plane = run.join_plane(a, b);
+  r.legs_join_plane = run.join_plane(a, b);
+  r.crotch_plane = crotch_within_hole(run, a, b, r.legs_join_plane,
+                                      static_cast<uint32_t>(std::ceil(0.5f * opt.sections.max_hole * n)));
   const float crotch = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
   if (crotch < opt.min_crotch || crotch > opt.max_crotch) {
     r.problem = "the legs merge at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
@@ -406,6 +434,11 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     }
   }
   label_from_regions(mesh, adjacency, run, region_part, seg.vertex_part);
+  // Legs in one region below the crotch, where a hole there moved the crotch above the
+  // sweep's join (crotch_within_hole): from the join up, split at the mirror plane.
+  const float legs_split_z = reading.crotch_ok() && reading.legs_join_plane < crotch_plane
+                                 ? run.spacing.value(reading.legs_join_plane) - 0.5f * run.spacing.step
+                                 : std::numeric_limits<float>::infinity();
   // Legs hidden in one region (proportions or hip height): split at the mirror plane.
   // Lateral arms: the trunk beyond the shoulder boundary, down to just below the arm's
   // underside there (not the hips, which can reach as far out as the armpit).
@@ -414,6 +447,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     uint8_t& label = seg.vertex_part[v];
     if (label == kNoPart) return;
     if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
+    if (p.z() >= legs_split_z && (label == static_cast<uint8_t>(Part::LeftLeg) || label == static_cast<uint8_t>(Part::RightLeg)))
+      label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     for (int side : {kLeft, kRight})
       if (seg.arm_method[side] == ArmMethod::Lateral && p.z() > seg.armpit_z[side] - opt.armpit_margin * stature &&
           (side == kRight ? p.x() > seg.shoulder_boundary_x[side] : p.x() < seg.shoulder_boundary_x[side]) &&

@@ -230,6 +230,29 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
       artefacts);
 }
 
+TEST(Synthetic, HipsAboveAHoleAtTheCrotch) {
+  // Scan holes (crotch, armpits, a sole, the head top): the sections through the crotch
+  // hole tear into arcs that the gap closing joins across the legs, and the sweep joined
+  // the legs up to the hole's radius low (hips 2-3 % of stature low). Measured
+  // 2026-12-13 over these six bodies: mean hip height error 1.26 % of stature (was 2.43 %;
+  // clean bodies 0.8 %, the generator putting its hips a little higher than MakeHuman).
+  Artefacts holes;
+  holes.holes = true;
+  double sum = 0;
+  int count = 0;
+  for_each_pose_body(
+      [&](Pose, uint64_t, const SyntheticBody& body, const ExtractResult& r) {
+        for (Joint j : {Joint::LeftHip, Joint::RightHip}) {
+          const Vec3 d = r.frame.to_canonical(r.joints[j]) - r.frame.to_canonical(body.joints[j]);
+          sum += std::abs(d.z()) / r.frame.stature;
+          ++count;
+        }
+      },
+      holes);
+  RecordProperty("mean_hip_height_error", std::to_string(sum / count));
+  EXPECT_LT(sum / count, 0.015);
+}
+
 float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
   const float t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f);
