@@ -52,7 +52,7 @@ struct JointOptions {
   float shoulder_outside_cut = 0.015f;
   float hip_above_crotch = 0.05f;       // hip joint above the crotch
   float pelvis_above_hips = 0.01f;      // root joint above the hips' midpoint
-  float ankle_height = 0.045f;          // ankle joint above the floor
+  float ankle_height = 0.045f;          // ankle joint above its leg's sole (Segmentation::sole_z)
   // Foot joint at this fraction of the toe -> ankle chain, from the toe (ball of foot).
   float foot_fraction = 0.35f;
   // Manual assists (fractions of stature above the floor), paper 3.3.1 (5).

@@ -55,16 +55,17 @@ std::vector<Vec3> area_samples(const Mesh& mesh) {
   return out;
 }
 
+// What orientation measures the body by (see area_samples, voxel_points).
+struct SurfacePoints {
+  std::vector<Vec3> area;    // area_samples
+  std::vector<Vec3> voxels;  // voxel_points
+};
+
 // The surface as one point per occupied voxel (its centre): the voxels the mesh's
 // vertices or the area samples fall in. A crumpled noisy patch, whose area can be ten
 // times its extent, weighs its extent, not its area, in the medians, the spread and the
 // symmetry grid: with area samples alone such a patch took most of them and turned the
 // mirror plane by 90 degrees. Deterministic.
-struct SurfacePoints {
-  std::vector<Vec3> area;    // area_samples
-  std::vector<Vec3> voxels;  // one per occupied voxel
-};
-
 std::vector<Vec3> voxel_points(const Mesh& mesh, const std::vector<Vec3>& samples) {
   const Aabb box = bounds(mesh);  // holds the samples too: they lie on its triangles
   const float voxel = std::max(box.diagonal() / kVoxelsPerDiagonal, 1e-30f);

@@ -314,7 +314,6 @@ uint32_t extreme_vertex(const Mesh& mesh, const std::vector<uint8_t>& part, Part
   return best;
 }
 
-// The toe: the most forward vertex among the lowest few percent of the leg.
 // The lowest point of a part's vertices (+inf when it has none).
 float lowest_z(const Mesh& mesh, const std::vector<uint8_t>& part, Part p) {
   float z = std::numeric_limits<float>::infinity();
@@ -323,7 +322,7 @@ float lowest_z(const Mesh& mesh, const std::vector<uint8_t>& part, Part p) {
   return z;
 }
 
-// The foremost vertex of a leg within 4 % of the stature of its sole.
+// The toe: the foremost vertex of a leg within 4 % of the stature of its sole.
 uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, float sole, float stature) {
   uint32_t best = kNone;
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
