@@ -3,9 +3,12 @@
 #include "core/line_fit.h"
 #include "core/segment.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 
 namespace bodyskel {
 
@@ -31,17 +34,20 @@ Bone flesh_axis(const PartSkeleton& limb, const Bone& bone, const LimbFleshOptio
   return {line->project(bone.a), line->project(bone.b)};
 }
 
-// The distance below which half of the samples' weight lies (of their count when they
-// weigh nothing: points without triangles).
-float weighted_median(std::vector<std::pair<float, float>>& distance_weight) {
-  std::sort(distance_weight.begin(), distance_weight.end());
+// Area by distance from a limb's bone, in kBins bins of bone length / kBins (~0.01 % of
+// stature): the weighted median without sorting millions of samples. Farther samples fall
+// into the last bin; they never hold the median of a limb's own surface.
+constexpr size_t kBins = 4096;
+using Histogram = std::array<double, kBins>;
+
+// The distance below which half of the histogram's weight lies (0 when it is empty).
+float weighted_median(const Histogram& h, float bin_width) {
   double total = 0;
-  for (const auto& [d, w] : distance_weight) total += w;
-  if (total <= 0) return distance_weight[distance_weight.size() / 2].first;
+  for (double w : h) total += w;
   double below = 0;
-  for (const auto& [d, w] : distance_weight)
-    if ((below += w) >= 0.5 * total) return d;
-  return distance_weight.back().first;
+  for (size_t i = 0; i < kBins; ++i)
+    if (total > 0 && (below += h[i]) >= 0.5 * total) return (static_cast<float>(i) + 0.5f) * bin_width;
+  return 0.0f;
 }
 
 }  // namespace
@@ -49,33 +55,59 @@ float weighted_median(std::vector<std::pair<float, float>>& distance_weight) {
 void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
                        std::vector<uint8_t>& labels, const LimbFleshOptions& opt) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
-  const std::vector<float> area = vertex_areas(mesh);
+  // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle.
+  std::array<Bone, kPartCount> upper;
   for (int q = 1; q < kPartCount; ++q) {
-    const uint8_t part = static_cast<uint8_t>(q);
-    // Root, middle and narrow joint: shoulder elbow wrist, hip knee ankle.
     const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
-    const Bone upper = flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt);
-    const Vec3 &a = upper.a, &b = upper.b, &c = joints[chain[2]];
-    std::vector<std::pair<float, float>> near;  // distance from the bone, vertex area
-    for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
-      if (labels[v] == part) {
-        const SegmentPoint s = nearest_on_segment(mesh.positions[v], a, b);
-        if (s.t >= opt.radius_from && s.t <= opt.radius_to) near.emplace_back(s.distance, area[v]);
-      }
-    if (near.empty()) continue;  // a degenerate bone: leave the cut as it is
-    const float radius = opt.tolerance * weighted_median(near);
-    // Each vertex reads and writes only its own label: the order does not matter.
-    tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
-      const uint8_t label = labels[v];
-      if (label != torso && label != part) return;
-      const Vec3& p = mesh.positions[v];
-      const SegmentPoint s = nearest_on_segment(p, a, b);
-      if (label == torso && s.distance < radius)
-        labels[v] = part;
-      else if (label == part && s.distance > radius && s.t < 0.5f && s.distance < nearest_on_segment(p, b, c).distance)
-        labels[v] = torso;
-    });
+    upper[q] = flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt);
   }
+  // Each limb's surface near the root half of its bone: a third of each of its triangles'
+  // area (all three corners on the limb) at each corner's distance from the bone, all limbs
+  // in one parallel pass. A limb's relabelling below changes only its own and torso
+  // labels, so every radius can come from the labels as given.
+  std::array<float, kPartCount> bin_width{};
+  for (int q = 1; q < kPartCount; ++q) bin_width[q] = (upper[q].b - upper[q].a).norm() / static_cast<float>(kBins);
+  using Histograms = std::array<Histogram, kPartCount>;
+  tbb::enumerable_thread_specific<Histograms> local([] { return Histograms{}; });
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.triangle_count()), [&](const tbb::blocked_range<uint32_t>& r) {
+    Histograms& mine = local.local();
+    for (uint32_t t = r.begin(); t != r.end(); ++t) {
+      const Tri& f = mesh.triangles[t];
+      const uint8_t q = labels[f[0]];
+      if (q == torso || q >= kPartCount || labels[f[1]] != q || labels[f[2]] != q || !(bin_width[q] > 0)) continue;
+      const double third = mesh.triangle_area(t) / 3.0;
+      for (uint32_t v : f) {
+        const SegmentPoint s = nearest_on_segment(mesh.positions[v], upper[q].a, upper[q].b);
+        if (s.t >= opt.radius_from && s.t <= opt.radius_to)
+          mine[q][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
+      }
+    }
+  });
+  // 0: no limb surface along the bone (or a degenerate bone): the cut stays.
+  std::array<float, kPartCount> radius{};
+  for (int q = 1; q < kPartCount; ++q) {
+    Histogram sum{};
+    for (const Histograms& h : local)
+      for (size_t i = 0; i < kBins; ++i) sum[i] += h[q][i];
+    radius[q] = opt.tolerance * weighted_median(sum, bin_width[q]);
+  }
+  // The limbs one after another, per vertex: each reads and writes only its own label, so
+  // one pass over the vertices does what a pass per limb would.
+  tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
+    uint8_t label = labels[v];
+    const Vec3& p = mesh.positions[v];
+    for (int q = 1; q < kPartCount; ++q) {
+      if (radius[q] <= 0 || (label != torso && label != q)) continue;
+      const SegmentPoint s = nearest_on_segment(p, upper[q].a, upper[q].b);
+      if (label == torso && s.distance < radius[q]) {
+        label = static_cast<uint8_t>(q);
+      } else if (label == q && s.distance > radius[q] && s.t < 0.5f) {
+        const Vec3& c = joints[limb_chain(static_cast<Part>(q))[2]];
+        if (s.distance < nearest_on_segment(p, upper[q].b, c).distance) label = torso;
+      }
+    }
+    labels[v] = label;
+  });
 }
 
 }  // namespace bodyskel

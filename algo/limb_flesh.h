@@ -32,7 +32,8 @@ namespace bodyskel {
 struct LimbFleshOptions {
   // The capsule's radius: this factor times the median distance from the bone of the
   // limb's vertices that project onto [radius_from, radius_to] of the bone's length,
-  // weighted by vertex area (core/mesh.h), so a densely meshed patch does not pull it.
+  // weighted by area (a third of each of the limb's triangles at each corner), so a densely
+  // meshed patch does not pull it.
   // Default 1.3 over 0.1-0.4: the upper third of a thigh or upper arm is its thickest, and
   // the flesh there bulges past the median (deltoid, gluteus).
   float tolerance = 1.3f;
@@ -52,8 +53,8 @@ struct LimbFleshOptions {
 };
 
 // `labels` (one Part or kNoPart per vertex of `canonical`) is updated in place. `joints`
-// and `skeleton` are in the same (canonical) frame. TBB-parallel over vertices, limbs one
-// after another.
+// and `skeleton` are in the same (canonical) frame. Two TBB-parallel passes, one over the
+// triangles (the radii), one over the vertices (the labels, limbs in order per vertex).
 void follow_limb_flesh(const Mesh& canonical, const JointPositions& joints, const CurveSkeleton& skeleton,
                        std::vector<uint8_t>& labels, const LimbFleshOptions& options = {});
 

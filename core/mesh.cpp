@@ -95,15 +95,6 @@ Csr vertex_adjacency(const Mesh& mesh) {
   });
 }
 
-std::vector<float> vertex_areas(const Mesh& mesh) {
-  std::vector<float> area(mesh.vertex_count(), 0.0f);
-  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
-    const float third = static_cast<float>(mesh.triangle_area(t) / 3.0);
-    for (uint32_t v : mesh.triangles[t]) area[v] += third;
-  }
-  return area;
-}
-
 Csr vertex_triangles(const Mesh& mesh) {
   return build_csr<3>(mesh, true, [&](size_t t, auto& pairs) {
     const Tri& f = mesh.triangles[t];

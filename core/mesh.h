@@ -97,11 +97,6 @@ Csr vertex_adjacency(const Mesh& mesh);
 // Vertex -> incident triangles (ascending). Parallel (TBB).
 Csr vertex_triangles(const Mesh& mesh);
 
-// Area each vertex stands for: a third of each incident triangle's. Weighting vertex
-// statistics by it makes them independent of how densely a region is meshed (a scan's
-// refined patch, a CAD model's fine fillets). Serial, O(triangles).
-std::vector<float> vertex_areas(const Mesh& mesh);
-
 // Key of the undirected edge (a, b): the same for (a, b) and (b, a).
 inline uint64_t edge_key(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
