@@ -207,8 +207,8 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     // The segmentation issue asks for 97 %. The generator gives the deltoid to the arm and
     // the buttocks to the leg (flesh of the nearest primitive); the paper's planar cuts
     // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to
-    // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.3-98.6 %,
-    // on 30 more (seeds 100-109, three poses) 95.7-99.0 %, mean 97.7 % (the lowest: A-poses
+    // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.2-98.6 %,
+    // on 30 more (seeds 100-109, three poses) 95.6-99.0 %, mean 97.7 % (the lowest: A-poses
     // with arms raised past 50 degrees, whose shoulders sit 2-4 % of stature lateral).
     EXPECT_GE(fraction, 0.93) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
@@ -218,9 +218,9 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
 
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
-  // these bodies skip the loader). Measured 2026-12-13: 89-98 % (mean 95.7 % over 12
-  // bodies); one artefact at a time 97.3-98.0 % on average (shells 96.5 %). What is left
-  // follows the hips: a skirt over a crotch hole puts them 1-2 % of stature low.
+  // these bodies skip the loader). Measured 2026-12-13: 91.5-98.2 % (mean 96.0 % over 12
+  // bodies); one artefact at a time 97.4-98.0 % on average (shells 96.5 %). What is left
+  // follows the joints: hips under a skirt and dense patches, shoulders under shells.
   Artefacts artefacts = Artefacts::all();
   artefacts.duplicate_vertices = false;
   for_each_pose_body(
