@@ -152,8 +152,8 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // a crumpled dense patch that took most area samples and turned the mirror plane by 90
 // degrees; seed 15's body 8 a crumpled dense shoe whose long contour pulled the feet's
 // centre back (forward reversed). The bodies of an archive do not depend on its count:
-// the first 25, 18, 4 and 9 hold them. Measured 2026-12-13: all scored, mean core
-// 1.32 % (seed 6, 30 bodies), 1.39 % (10), 1.35 % (14), 1.45 % (15); worst 2.48 %.
+// the first 25, 18, 4 and 9 hold them. Measured 2026-12-13 on 30 bodies each: all
+// scored, mean core 1.28 % (seed 6), 1.32 % (10), 1.29 % (14), 1.36 % (15); worst 2.48 %.
 TEST(Synthetic, EveryArtefactOnEveryBody) {
   for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}}) {
     ArchiveOptions archive;
