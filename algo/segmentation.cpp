@@ -35,22 +35,22 @@ struct SweepRun {
     const SweepComponent& comp = sweep.components[c];
     return (comp.merge_plane == kNone ? spacing.count : comp.merge_plane) - comp.birth_plane;
   }
+  // Whether region j of plane k belongs to `family` (the component owning it there).
+  bool of_family(uint32_t k, size_t j, uint32_t family) const {
+    const uint32_t c = sweep.region_component[k][j];
+    return c != kNone && sweep.owner(c, k) == family;
+  }
   // Area of the regions on plane k whose component is `family` at that plane.
   float family_area(uint32_t k, uint32_t family) const {
     float area = 0;
-    for (size_t j = 0; j < planes[k].regions.size(); ++j) {
-      const uint32_t c = sweep.region_component[k][j];
-      if (c != kNone && sweep.owner(c, k) == family) area += planes[k].regions[j].area;
-    }
+    for (size_t j = 0; j < planes[k].regions.size(); ++j)
+      if (of_family(k, j, family)) area += planes[k].regions[j].area;
     return area;
   }
   // Whether a region of `family` on plane k was closed across a gap (a hole there).
   bool family_torn(uint32_t k, uint32_t family) const {
-    for (size_t j = 0; j < planes[k].regions.size(); ++j) {
-      const uint32_t c = sweep.region_component[k][j];
-      if (c != kNone && sweep.owner(c, k) == family && planes[k].loops[planes[k].regions[j].loops[0]].gap_closed)
-        return true;
-    }
+    for (size_t j = 0; j < planes[k].regions.size(); ++j)
+      if (of_family(k, j, family) && planes[k].loops[planes[k].regions[j].loops[0]].gap_closed) return true;
     return false;
   }
   // First plane at which a and b belong to one component; kNone if never.
@@ -103,8 +103,7 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
                                          run.family_area(k - 1, run.sweep.owner(b, k - 1)));
   const PlaneSection& plane = run.planes[k];
   for (size_t j = 0; j < plane.regions.size(); ++j) {
-    const uint32_t c = run.sweep.region_component[k][j];
-    if (c == kNone || run.sweep.owner(c, k) != run.sweep.owner(a, k)) continue;
+    if (!run.of_family(k, j, run.sweep.owner(a, k))) continue;
     const Region& region = plane.regions[j];
     const Loop& outer = plane.loops[region.loops[0]];
     int inside = 0;
@@ -253,8 +252,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     b.z_hi = -b.z_lo;
     const PlaneSection& prev = run.planes[k - 1];
     for (size_t j = 0; j < prev.regions.size(); ++j) {
-      const uint32_t rc = run.sweep.region_component[k - 1][j];
-      if (rc == kNone || run.sweep.owner(rc, k - 1) != before) continue;
+      if (!run.of_family(k - 1, j, before)) continue;
       // e2 is +z or -z depending on the sweep's direction.
       const float lo = prev.regions[j].lo.y() * e2z, hi = prev.regions[j].hi.y() * e2z;
       b.z_lo = std::min({b.z_lo, lo, hi}), b.z_hi = std::max({b.z_hi, lo, hi});
@@ -312,14 +310,6 @@ uint32_t extreme_vertex(const Mesh& mesh, const std::vector<uint8_t>& part, Part
       if (s > best_value) best_value = s, best = v;
     }
   return best;
-}
-
-// The lowest point of a part's vertices (+inf when it has none).
-float lowest_z(const Mesh& mesh, const std::vector<uint8_t>& part, Part p) {
-  float z = std::numeric_limits<float>::infinity();
-  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
-    if (part[v] == static_cast<uint8_t>(p)) z = std::min(z, mesh.positions[v].z());
-  return z;
 }
 
 // The toe: the foremost vertex of a leg within 4 % of the stature of its sole.
@@ -460,7 +450,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     const Vec3 outward = side == kRight ? Vec3(Vec3::UnitX()) : Vec3(-Vec3::UnitX());
     const Vec3 tip_dir = seg.arm_method[side] == ArmMethod::Vertical ? Vec3(-Vec3::UnitZ()) : outward;
     seg.hand_tip[side] = extreme_vertex(mesh, seg.vertex_part, arm_part(side), tip_dir);
-    seg.sole_z[side] = lowest_z(mesh, seg.vertex_part, leg_part(side));
+    const uint32_t sole = extreme_vertex(mesh, seg.vertex_part, leg_part(side), -Vec3::UnitZ());
+    seg.sole_z[side] = sole == kNone ? std::numeric_limits<float>::infinity() : mesh.positions[sole].z();
     seg.foot_tip[side] = foot_tip(mesh, seg.vertex_part, leg_part(side), seg.sole_z[side], stature);
     if (seg.hand_tip[side] == kNone || seg.foot_tip[side] == kNone)
       throw NotHumanoidError("segmentation", std::string("the ") + (side == kLeft ? "left" : "right") +
