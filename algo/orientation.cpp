@@ -136,6 +136,22 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
   return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
 }
 
+// Planes across `dir` at `spacing`, sliced and read into regions that keep any outline (a
+// noisy scan's foot outline is ragged, but still a foot), with the raw slice segments.
+struct LooseSections {
+  LevelSets sets;
+  std::vector<PlaneSection> planes;
+};
+LooseSections loose_sections(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& dir,
+                             const LevelSpacing& spacing, float scale) {
+  LooseSections out;
+  out.sets = engine.compute(LevelSetQuery::slices(mesh, dir, spacing));
+  CrossSectionOptions options;
+  options.min_circularity = 0;
+  out.planes = build_cross_sections(out.sets, PlaneBasis::for_direction(dir), scale, options);
+  return out;
+}
+
 // Centres of the body's cross-sections at heights lo and lo + step along `up`, from one
 // slicing pass: the area-weighted mean of the regions' centroids (area, not curve length:
 // a crumpled noisy contour, a densely meshed shoe, is many times longer than its
@@ -143,11 +159,8 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
 // length-weighted mean of its slice segments.
 std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float lo,
                                     float step, float stature) {
-  const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, up, LevelSpacing{lo, step, 2}));
+  const auto [sets, planes] = loose_sections(mesh, engine, up, LevelSpacing{lo, step, 2}, stature);
   const PlaneBasis basis = PlaneBasis::for_direction(up);
-  CrossSectionOptions options;
-  options.min_circularity = 0;  // a noisy scan's foot outline is ragged, but still a foot
-  const std::vector<PlaneSection> planes = build_cross_sections(sets, basis, stature, options);
   std::array<Vec3, 2> out;
   for (uint32_t k = 0; k < 2; ++k) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -189,10 +202,7 @@ EndSections end_sections(const Mesh& mesh, const LevelSetEngine& engine, const A
   const float extent = box.hi[a] - box.lo[a];
   const Vec3 dir = Vec3::Unit(a);
   const LevelSpacing spacing{box.lo[a] + 0.03f * extent, 0.94f * extent, 2};
-  CrossSectionOptions options;
-  options.min_circularity = 0;  // a noisy scan's foot outline is ragged, but still a foot
-  const std::vector<PlaneSection> planes = build_cross_sections(
-      engine.compute(LevelSetQuery::slices(mesh, dir, spacing)), PlaneBasis::for_direction(dir), extent, options);
+  const std::vector<PlaneSection> planes = loose_sections(mesh, engine, dir, spacing, extent).planes;
   EndSections out;
   for (int end = 0; end < 2; ++end) {
     const std::vector<Region>& regions = planes[end].regions;
