@@ -55,11 +55,14 @@ float weighted_median(const Histogram& h, float bin_width) {
 void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
                        std::vector<uint8_t>& labels, const LimbFleshOptions& opt) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
-  // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle.
+  // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle. The
+  // upper bone on the limb's axis; the narrow joint ends the next bone.
   std::array<Bone, kPartCount> upper;
+  std::array<Vec3, kPartCount> narrow;
   for (int q = 1; q < kPartCount; ++q) {
     const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
     upper[q] = flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt);
+    narrow[q] = joints[chain[2]];
   }
   // Each limb's surface near the root half of its bone: a third of each of its triangles'
   // area (all three corners on the limb) at each corner's distance from the bone, all limbs
@@ -101,9 +104,9 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
       const SegmentPoint s = nearest_on_segment(p, upper[q].a, upper[q].b);
       if (label == torso && s.distance < radius[q]) {
         label = static_cast<uint8_t>(q);
-      } else if (label == q && s.distance > radius[q] && s.t < 0.5f) {
-        const Vec3& c = joints[limb_chain(static_cast<Part>(q))[2]];
-        if (s.distance < nearest_on_segment(p, upper[q].b, c).distance) label = torso;
+      } else if (label == q && s.distance > radius[q] && s.t < 0.5f &&
+                 s.distance < nearest_on_segment(p, upper[q].b, narrow[q]).distance) {
+        label = torso;
       }
     }
     labels[v] = label;
