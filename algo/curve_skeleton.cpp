@@ -62,17 +62,15 @@ std::vector<float> part_distances(const Mesh& mesh, const EdgeGraph& g, const st
   for (const auto& shell : shells) {
     if (shell.size() < kMinShell || dist[shell[0]] < kInf) continue;
     const std::vector<uint32_t> from = subsample(reached, kBridgeSamples), to = subsample(shell, kBridgeSamples / 4);
-    float best = kInf, offset = 0;
-    uint32_t start = shell[0];
-    for (uint32_t v : to)
-      for (uint32_t u : from) {
-        const float d = (mesh.positions[u] - mesh.positions[v]).norm();
-        if (d < best) best = d, start = v, offset = dist[u] + d;
-      }
-    const uint32_t s[1] = {start};
-    const std::vector<float> local = delta_stepping(g, s, opt);
+    std::vector<SsspSeed> seeds;
+    for (uint32_t v : to) {
+      float best = kInf;
+      for (uint32_t u : from) best = std::min(best, dist[u] + (mesh.positions[u] - mesh.positions[v]).norm());
+      seeds.push_back({v, best});
+    }
+    const std::vector<float> local = delta_stepping(g, seeds, opt);
     for (uint32_t v : shell)
-      if (local[v] < kInf) dist[v] = local[v] + offset, reached.push_back(v);
+      if (local[v] < kInf) dist[v] = local[v], reached.push_back(v);
   }
   return dist;
 }

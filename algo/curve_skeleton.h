@@ -9,8 +9,10 @@
 // the open arcs of a ring the part boundary cut (each at least a quarter of it) together.
 //
 // Parts made of several shells (clothes over skin, a shoe apart from the leg) are
-// bridged: a shell the distance wave cannot reach over mesh edges starts from its point
-// nearest to the reached ones, offset by the reached distance plus the gap.
+// bridged: a shell the distance wave cannot reach over mesh edges is entered at sampled
+// points, each starting at the least reached distance plus straight gap to it, so its
+// isolines continue the reached ones' rings (entered at one point, a sleeve's isolines
+// were circles around that point).
 #pragma once
 
 #include "algo/level_sets.h"

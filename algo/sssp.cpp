@@ -67,12 +67,23 @@ float check_graph(const EdgeGraph& g, const char* who) {
   return max_weight;
 }
 
-void check_sources(const EdgeGraph& g, std::span<const uint32_t> sources, const char* who) {
+void check_seeds(const EdgeGraph& g, std::span<const SsspSeed> seeds, const char* who) {
   const uint32_t n = g.vertex_count();
-  for (uint32_t s : sources)
-    if (s >= n)
-      throw Error(std::string(who) + ": source vertex " + std::to_string(s) + " out of range (graph has " +
+  for (const SsspSeed& s : seeds) {
+    if (s.vertex >= n)
+      throw Error(std::string(who) + ": source vertex " + std::to_string(s.vertex) + " out of range (graph has " +
                   std::to_string(n) + " vertices)");
+    if (!(s.distance >= 0.0f) || !std::isfinite(s.distance))
+      throw Error(std::string(who) + ": seed of vertex " + std::to_string(s.vertex) + " starts at distance " +
+                  std::to_string(s.distance) + " (use a finite distance >= 0)");
+  }
+}
+
+std::vector<SsspSeed> at_zero(std::span<const uint32_t> sources) {
+  std::vector<SsspSeed> seeds;
+  seeds.reserve(sources.size());
+  for (uint32_t s : sources) seeds.push_back({s, 0.0f});
+  return seeds;
 }
 
 // Lowers dist to nd if nd is smaller; true when this call lowered it. Distances are
@@ -109,14 +120,19 @@ class DeltaStepper {
     });
   }
 
-  std::vector<float> run(std::span<const uint32_t> sources) {
+  std::vector<float> run(std::span<const SsspSeed> seeds) {
     Bins& mine = locals_.local();
-    for (uint32_t s : sources)
-      if (dist_[s] != 0.0f) {
-        dist_[s] = 0.0f;
-        mine.bins[0].push_back({s, 0.0f});
+    // The window starts at the lowest seed's bucket; later seeds go to theirs (or overflow).
+    float lowest = kInf;
+    for (const SsspSeed& s : seeds) lowest = std::min(lowest, s.distance);
+    if (seeds.empty()) return std::move(dist_);
+    base_ = bucket_of(lowest);
+    for (const SsspSeed& s : seeds)
+      if (s.distance < dist_[s.vertex]) {
+        dist_[s.vertex] = s.distance;
+        push(mine, s.vertex, s.distance);
       }
-    uint32_t slot = 0;  // current bucket = base_ + slot
+    uint32_t slot = 0;  // current bucket = base_ + slot (the lowest seed's)
     for (;;) {
       while (gather(slot)) relax_frontier(slot, /*heavy=*/false);
       // Heavy edges once per bucket, from the final distances (Meyer & Sanders). Float
@@ -337,15 +353,19 @@ EdgeGraph mesh_edge_graph(const Mesh& mesh, const Csr& adj, std::span<const uint
 }
 
 std::vector<float> dijkstra(const EdgeGraph& g, std::span<const uint32_t> sources) {
+  return dijkstra(g, at_zero(sources));
+}
+
+std::vector<float> dijkstra(const EdgeGraph& g, std::span<const SsspSeed> seeds) {
   check_graph(g, "dijkstra");
-  check_sources(g, sources, "dijkstra");
+  check_seeds(g, seeds, "dijkstra");
   std::vector<float> dist(g.vertex_count(), kInf);
   using Item = std::pair<float, uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  for (uint32_t s : sources)
-    if (dist[s] != 0.0f) {
-      dist[s] = 0.0f;
-      heap.push({0.0f, s});
+  for (const SsspSeed& s : seeds)
+    if (s.distance < dist[s.vertex]) {
+      dist[s.vertex] = s.distance;
+      heap.push({s.distance, s.vertex});
     }
   while (!heap.empty()) {
     const auto [d, u] = heap.top();
@@ -365,8 +385,13 @@ std::vector<float> dijkstra(const EdgeGraph& g, std::span<const uint32_t> source
 
 std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const uint32_t> sources,
                                   const DeltaSteppingOptions& opt) {
+  return delta_stepping(g, at_zero(sources), opt);
+}
+
+std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const SsspSeed> seeds,
+                                  const DeltaSteppingOptions& opt) {
   const float max_weight = check_graph(g, "delta_stepping");
-  check_sources(g, sources, "delta_stepping");
+  check_seeds(g, seeds, "delta_stepping");
   if (!(opt.delta >= 0.0f))
     throw Error("delta_stepping: delta is " + std::to_string(opt.delta) + " (use > 0, or 0 for automatic)");
   float delta = opt.delta;
@@ -380,7 +405,7 @@ std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const uint32_t> 
   }
   // Isolated: while this call waits on its own loops, its threads take no unrelated
   // task (such as a sibling part's whole SSSP) that would hold up this one.
-  return tbb::this_task_arena::isolate([&] { return DeltaStepper(g, delta, max_weight).run(sources); });
+  return tbb::this_task_arena::isolate([&] { return DeltaStepper(g, delta, max_weight).run(seeds); });
 }
 
 }  // namespace bodyskel

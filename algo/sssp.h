@@ -66,15 +66,27 @@ struct DeltaSteppingOptions {
   float delta_factor = 3.0f;
 };
 
+// A source that starts at a distance of its own: where a path enters this graph from
+// outside it (a shell of clothing entered from the skin it covers).
+struct SsspSeed {
+  uint32_t vertex = 0;
+  float distance = 0;  // finite, >= 0
+};
+
 // Distances from the nearest of `sources` (duplicates allowed; empty = all +inf); +inf
 // where unreachable. Binary heap with lazy deletion. Throws Error on a malformed graph
 // (see EdgeGraph) or a source out of range.
 std::vector<float> dijkstra(const EdgeGraph& g, std::span<const uint32_t> sources);
+// Per vertex, the least of seed distance + path length over all seeds (sources above are
+// seeds at 0). Throws Error as above, and on a negative, NaN or infinite seed distance.
+std::vector<float> dijkstra(const EdgeGraph& g, std::span<const SsspSeed> seeds);
 
-// Same result as dijkstra(), computed by delta-stepping in parallel (TBB). Throws Error
+// Same results as dijkstra(), computed by delta-stepping in parallel (TBB). Throw Error
 // as dijkstra() does, and on a negative or NaN delta (or delta == 0 with a
 // non-positive delta_factor).
 std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const uint32_t> sources,
+                                  const DeltaSteppingOptions& opt = {});
+std::vector<float> delta_stepping(const EdgeGraph& g, std::span<const SsspSeed> seeds,
                                   const DeltaSteppingOptions& opt = {});
 
 }  // namespace bodyskel

@@ -287,6 +287,34 @@ TEST(CurveSkeleton, OpenClAndTbbNodesAgree) {
   }
 }
 
+TEST(CurveSkeleton, ASleeveShellContinuesTheRings) {
+  // A sleeve: a second, wider capsule over the upper part of the first, joined to it by
+  // no edge. Entered at one point (the nearest to the reached surface), its isolines were
+  // circles around that point, their centres off to one side; entered all along the
+  // overlap, they are rings round the axis.
+  const float wide = 1.15f * kRadius;
+  TubeMesh lower = capsule(kRadius, 0.6f - 2 * kRadius, 48, 12, 60);
+  TubeMesh upper = capsule(wide, 0.5f - 2 * wide, 48, 12, 50);
+  for (Vec3& v : upper.mesh.positions) v.z() += 0.5f;
+  Shape shape;
+  shape.tube.mesh = merged(lower.mesh, upper.mesh);
+  shape.tube.first_pole = lower.first_pole;
+  const Input in = five_parts(shape);
+  const CurveSkeleton sk = extract_curve_skeleton(in.mesh, in.seg, tbb_engine());
+  for (int p = 0; p < kPartCount; ++p) {
+    SCOPED_TRACE(part_name(static_cast<Part>(p)));
+    size_t sleeve_rings = 0;
+    for (const SkeletonNode& node : sk.parts[p].nodes) {
+      const Vec3 at = node.position - copy_offset(p);
+      if (at.z() < 0.7f || at.z() > 0.9f) continue;  // the sleeve's cylinder, past the overlap
+      ++sleeve_rings;
+      EXPECT_LT(Eigen::Vector2f(at.x(), at.y()).norm(), 0.1f * kRadius) << "at height " << at.z();
+      EXPECT_TRUE(node.closed) << "at height " << at.z();
+    }
+    EXPECT_GE(sleeve_rings, 5u);
+  }
+}
+
 TEST(CurveSkeleton, APartWithoutTrianglesIsNotHumanoid) {
   const Shape shape = make_capsule();
   Input in = five_parts(shape);

@@ -220,10 +220,13 @@ TEST(DeltaStepping, ParallelEdgesZeroWeightsAndIsolatedVertices) {
 
 TEST(DeltaStepping, DegenerateInputs) {
   const EdgeGraph empty;
-  EXPECT_TRUE(delta_stepping(empty, {}).empty());
-  EXPECT_TRUE(dijkstra(empty, {}).empty());
+  const std::vector<uint32_t> none;
+  const std::vector<SsspSeed> no_seeds;
+  EXPECT_TRUE(delta_stepping(empty, none).empty());
+  EXPECT_TRUE(dijkstra(empty, none).empty());
   const EdgeGraph g = graph_from_edges(3, {{0, 1, 1.0f}});
-  EXPECT_EQ(delta_stepping(g, {}), (std::vector<float>(3, kInf)));
+  EXPECT_EQ(delta_stepping(g, none), (std::vector<float>(3, kInf)));
+  EXPECT_EQ(delta_stepping(g, no_seeds), (std::vector<float>(3, kInf)));
   const uint32_t dup[] = {1, 1, 1};
   EXPECT_EQ(delta_stepping(g, dup), (std::vector<float>{1.0f, 0.0f, kInf}));
   // No edges at all, or only zero weights: the automatic delta must still be valid.
@@ -231,11 +234,48 @@ TEST(DeltaStepping, DegenerateInputs) {
   EXPECT_EQ(delta_stepping(zero, dup), (std::vector<float>(3, 0.0f)));
 }
 
+TEST(Dijkstra, SeedsStartAtTheirOwnDistance) {
+  // 0 -1- 1 -1- 2 -1- 3: seeded at 0 with 5 and at 3 with 0.5, vertex 1 is nearer by way
+  // of 3 (0.5 + 2) than of 0 (5 + 1).
+  const EdgeGraph g = graph_from_edges(4, {{0, 1, 1.0f}, {1, 2, 1.0f}, {2, 3, 1.0f}});
+  const SsspSeed seeds[] = {{0, 5.0f}, {3, 0.5f}};
+  EXPECT_EQ(dijkstra(g, seeds), (std::vector<float>{3.5f, 2.5f, 1.5f, 0.5f}));
+  EXPECT_EQ(delta_stepping(g, seeds), (std::vector<float>{3.5f, 2.5f, 1.5f, 0.5f}));
+}
+
+TEST(DeltaStepping, SeededEqualsTheLeastOverSingleSourceRuns) {
+  // The verifier: each seed alone from 0, shifted by its distance, then the minimum.
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const Mesh m = test::jittered_grid(80, 60, seed, 0.2f);
+    const EdgeGraph g = mesh_edge_graph(m);
+    const auto src = random_sources(g.vertex_count(), 6, seed);
+    std::vector<SsspSeed> seeds;
+    std::vector<float> want(g.vertex_count(), kInf);
+    for (size_t i = 0; i < src.size(); ++i) {
+      // Start distances spread over many buckets and beyond the dense window.
+      const float start = static_cast<float>(i * i) * 3.0f * g.mean_weight() * (seed == 3 ? 100.0f : 1.0f);
+      seeds.push_back({src[i], start});
+      const uint32_t one[] = {src[i]};
+      const std::vector<float> alone = dijkstra(g, one);
+      for (size_t v = 0; v < want.size(); ++v) want[v] = std::min(want[v], alone[v] + start);
+    }
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expect_same_distances(want, dijkstra(g, seeds));
+    expect_same_distances(want, delta_stepping(g, seeds));
+    expect_same_distances(want, delta_stepping(g, seeds, {.delta = 0.01f * g.mean_weight()}));
+  }
+}
+
 TEST(DeltaStepping, RejectsBadInput) {
   const EdgeGraph g = graph_from_edges(3, {{0, 1, 1.0f}});
   const uint32_t ok[] = {0}, bad[] = {3};
   EXPECT_THROW(delta_stepping(g, bad), Error);
   EXPECT_THROW(dijkstra(g, bad), Error);
+  for (float start : {-1.0f, kInf, std::nanf("")}) {
+    const SsspSeed seed[] = {{0, start}};
+    EXPECT_THROW(delta_stepping(g, seed), Error) << start;
+    EXPECT_THROW(dijkstra(g, seed), Error) << start;
+  }
   EXPECT_THROW(delta_stepping(g, ok, {.delta = -1.0f}), Error);
   EXPECT_THROW(delta_stepping(g, ok, {.delta = std::nanf("")}), Error);
   EXPECT_THROW(delta_stepping(g, ok, {.delta = 0.0f, .delta_factor = 0.0f}), Error);
