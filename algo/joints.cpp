@@ -45,21 +45,52 @@ struct Chain {
   }
 };
 
-// Line through the first run of consecutive chain nodes (from the end point) whose
-// coordinate `axis` lies in [lo, hi]: a limb's chain can come back into the window past
-// its root (shoulder-cap isolines of a T-pose arm), and those nodes are no part of the
-// limb's axis. A line along `axis` through the node nearest the window's middle when
-// fewer than two qualify, or when the fit runs more across `axis` than along it (nodes of
+// A round ring: its points' distances from their centre vary by less than this fraction
+// of their mean (as LimbFleshOptions::max_spread).
+constexpr float kRingSpread = 0.1f;
+
+// Nodes within one coordinate window of a chain, for a line fit.
+struct NodeWindow {
+  float lo = 0, hi = 0;  // range of the coordinate
+  int axis = 2;          // which coordinate
+  // The run ends at the first isoline that does not close (where the limb's rings break
+  // at its root: what follows, crumbs and shells, lies off its axis) and skips rings that
+  // are not round.
+  bool rings_only = false;
+};
+
+struct ChainFit {
+  Line line;
+  size_t nodes = 0;  // nodes the line was fitted through
+};
+
+// Line through the first run of consecutive chain nodes (from the end point) in the
+// window: a limb's chain can come back into the window past its root (shoulder-cap
+// isolines of a T-pose arm), and those nodes are no part of the limb's axis. nullopt
+// when fewer than two qualify.
+std::optional<ChainFit> fit_chain(const Chain& chain, const NodeWindow& w) {
+  std::vector<Vec3> pts;
+  for (size_t i = 0; i < chain.size(); ++i) {
+    const SkeletonNode& node = chain.part->nodes[i];
+    const bool in = node.position[w.axis] >= w.lo && node.position[w.axis] <= w.hi;
+    if (!in || (w.rings_only && !node.closed)) {
+      if (!pts.empty()) break;
+      continue;
+    }
+    if (!w.rings_only || node.radius_spread < kRingSpread * node.radius_mean) pts.push_back(node.position);
+  }
+  const std::optional<Line> line = fit_line(pts);
+  if (!line) return std::nullopt;
+  return ChainFit{*line, pts.size()};
+}
+
+// fit_chain over all nodes; a line along `axis` through the node nearest the window's
+// middle when it fails, or when the fit runs more across `axis` than along it (nodes of
 // isolines torn by holes and clothing shells: extrapolated to a coordinate, such a line
 // lands far off the body).
 Line chain_line(const Chain& chain, float lo, float hi, int axis = 2) {
-  std::vector<Vec3> pts;
-  for (size_t i = 0; i < chain.size(); ++i) {
-    const bool in = chain.node(i)[axis] >= lo && chain.node(i)[axis] <= hi;
-    if (in) pts.push_back(chain.node(i));
-    else if (!pts.empty()) break;
-  }
-  if (const std::optional<Line> line = fit_line(pts); line && std::abs(line->dir[axis]) >= 0.5f) return *line;
+  if (const std::optional<ChainFit> fit = fit_chain(chain, {lo, hi, axis}); fit && std::abs(fit->line.dir[axis]) >= 0.5f)
+    return fit->line;
   const float mid = 0.5f * (lo + hi);
   size_t best = 0;
   for (size_t i = 1; i < chain.size(); ++i)
@@ -98,6 +129,9 @@ size_t narrowest(const Chain& chain, float lo, float hi) {
   return best;
 }
 
+// A shoulder line through fewer ring isolines tilts with one ragged ring.
+constexpr size_t kMinShoulderAxisNodes = 4;
+
 struct LimbJoints {
   Vec3 root, middle, narrow, end;  // shoulder/hip, elbow/knee, wrist/ankle, hand/foot
 };
@@ -108,10 +142,18 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
   const size_t w = narrowest(arm, 0.04f * stature, 0.18f * stature);
   j.narrow = arm.node(w);
   if (seg.arm_method[side] == ArmMethod::Vertical) {
-    const Vec3 root = arm.node(arm.size() - 1);
     // The cut at the armpit leaves the humeral head above it: about 0.04 H higher
-    // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H).
-    j.root = Vec3(root.x(), root.y(), seg.armpit_z[side] + opt.shoulder_above_armpit * stature);
+    // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H). Across,
+    // on the arm's axis where it hangs near vertical (JointOptions::shoulder_axis_window).
+    const float cut = seg.armpit_z[side], z = cut + opt.shoulder_above_armpit * stature;
+    const NodeWindow below_cut{cut - opt.shoulder_axis_window * stature, cut - 0.01f * stature, 2, true};
+    const std::optional<ChainFit> axis = fit_chain(arm, below_cut);
+    if (axis && axis->nodes >= kMinShoulderAxisNodes && std::abs(axis->line.dir.z()) >= opt.shoulder_axis_min_vertical) {
+      j.root = axis->line.at_height(z);
+    } else {
+      const Vec3 root = arm.node(arm.size() - 1);
+      j.root = Vec3(root.x(), root.y(), z);
+    }
   } else {
     // T-pose: on the arm's axis (fitted along its outer part, where the isolines are
     // whole rings) at the shoulder boundary.

@@ -4,7 +4,8 @@
 //  - end joints: head_top = the torso's end point; hand halfway from the finger tips to
 //    the wrist; foot at foot_fraction of the toe -> ankle chain;
 //  - from the segmentation (3.3.1 (2)): the cuts cannot see the joints themselves, so the
-//    shoulder sits shoulder_above_armpit above the arm chain's root at the armpit cut (a
+//    shoulder sits shoulder_above_armpit above the armpit cut, on the hanging arm's
+//    fitted axis when that runs near vertical, else above the arm chain's root (a
 //    T-pose: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
 //    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
 //    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
@@ -45,6 +46,19 @@ struct JointOptions {
   // Heights the cuts cannot see, as fractions of stature (anatomical proportions; see
   // Winter's table: shoulder 0.818 H, hip joint 0.530 H, ankle 0.039 H):
   float shoulder_above_armpit = 0.04f;  // shoulder joint above the armpit cut
+  // Hanging arms: the shoulder's horizontal position from the line through the arm's
+  // isolines from shoulder_axis_window below the armpit cut up to 0.01 below it (fractions
+  // of stature), as far as they are round closed rings, followed up to the shoulder, when
+  // that line is within acos(shoulder_axis_min_vertical) (~32 degrees) of vertical; else
+  // the chain's root node. The root node is the last isoline's centre, which ends wherever
+  // the cut leaves the arm's farthest points: clothing shells moved it up to 7 % of
+  // stature sideways. Arms held further out keep it: there the line is followed sideways
+  // about as far as up, and the isolines near the armpit tilt (on the MakeHuman A-poses,
+  // at 42 degrees, it put the shoulders 2 % of stature medial of their rigs').
+  // 40 synthetic arms-down bodies (2026-12-13): mean core error 1.10 -> 1.04 % (window
+  // 0.06 / 0.10: 1.05 / 1.03 %); the real set unchanged.
+  float shoulder_axis_window = 0.08f;
+  float shoulder_axis_min_vertical = 0.85f;
   // T-pose: the shoulder joint this far (fraction of stature) out along the arm from the
   // lateral cut, which runs through the armpit: the humeral head's centre lies about its
   // radius lateral of the axilla. 0.015 moved q_adventurer's shoulders from 1.5 % of

@@ -125,6 +125,23 @@ TEST(Synthetic, TPoseShouldersUnderClothesShells) {
   }
 }
 
+TEST(Synthetic, HangingArmShouldersUnderClothesShells) {
+  // Arms down in shirt and sleeves (separate overlapping shells): the arm chain's last
+  // isoline ended on the arm's outer side, up to 7 % of stature lateral of the shoulder,
+  // and the joint, outside the body, was then pulled down its chain (3.7-7.9 % off in
+  // all on these bodies). On the axis line: 0.8-2.8 % (measured 2026-12-13; the
+  // generator's arms-down shoulders sit ~2 % higher than the armpit rule puts them).
+  for (uint64_t seed : {3u, 10u, 15u, 16u}) {
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    gen.artefacts.shells = true;
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::Down}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j) << " seed " << seed;
+  }
+}
+
 TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
   // A left leg 10 % longer stands on the floor; the right foot hangs 4 % of the stature
   // above it. Its foot tip, ankle and foot come from its own sole, not the floor.
