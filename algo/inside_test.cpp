@@ -26,8 +26,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 using Crossing = uint64_t;
 Crossing crossing(uint32_t component, float t) { return Crossing(component) * 2 + (t < 0); }
 
-// The votes of the lines tested so far (see the rule in the header). Only components
-// with an inside vote or an abstention are kept; every other one has only outside votes.
+// The votes of the lines tested so far (see the rule in the header).
 class Votes {
  public:
   explicit Votes(int lines) : lines_(lines) {}
@@ -36,44 +35,29 @@ class Votes {
   void add_line(std::vector<Crossing>& crossings) {
     ++done_;
     std::sort(crossings.begin(), crossings.end());
+    bool half_odd[2] = {false, false};  // some component crossed an odd number of times
     for (size_t i = 0; i < crossings.size();) {
       const uint64_t component = crossings[i] >> 1;
-      int halves_odd[2] = {0, 0};
-      for (; i < crossings.size() && (crossings[i] >> 1) == component; ++i)
-        halves_odd[crossings[i] & 1] ^= 1;
-      if (!halves_odd[0] && !halves_odd[1]) continue;
-      Tally& t = tally(component);
-      (halves_odd[0] && halves_odd[1] ? t.inside : t.abstain) += 1;
+      bool odd[2] = {false, false};
+      for (; i < crossings.size() && (crossings[i] >> 1) == component; ++i) odd[crossings[i] & 1] ^= true;
+      half_odd[0] |= odd[0];
+      half_odd[1] |= odd[1];
     }
+    if (half_odd[0] && half_odd[1]) ++inside_;
+    else if (!half_odd[0] && !half_odd[1]) ++outside_;
   }
 
   // The final answer if the lines left cannot change it, else empty.
   std::optional<bool> decided() const {
     const int left = lines_ - done_;
-    bool all_out = left <= done_;  // components never crossed: 0 inside, done_ outside
-    for (const Tally& t : tallies_) {
-      const int outside = done_ - t.inside - t.abstain;
-      if (t.inside > outside + left) return true;
-      if (t.inside + left > outside) all_out = false;
-    }
-    if (all_out) return false;
+    if (inside_ > outside_ + left) return true;
+    if (inside_ + left <= outside_) return false;
     return std::nullopt;
   }
 
  private:
-  struct Tally {
-    uint64_t component;
-    int inside = 0, abstain = 0;
-  };
-  Tally& tally(uint64_t component) {
-    for (Tally& t : tallies_)
-      if (t.component == component) return t;
-    tallies_.push_back({component});
-    return tallies_.back();
-  }
-
   int lines_, done_ = 0;
-  std::vector<Tally> tallies_;  // few: the shells one point's lines cross
+  int inside_ = 0, outside_ = 0;
 };
 
 void check_options(const InsideTestOptions& options) {

@@ -4,15 +4,20 @@
 //
 // Rule: the point is tested along `lines` fixed lines through it, in well-spread
 // directions. Along one line, each half (the ray forwards and the ray backwards) counts
-// the crossings of each component separately. For a component, the line votes
-//   inside   when both halves see an odd number of its crossings,
-//   outside  when both see an even number (also: the line misses it),
-//   nothing  when they disagree: the line went through a hole or past an open edge, so
-//            its parity says nothing.
-// The point is inside when, for at least one component, the inside votes outnumber the
-// outside votes. A ray through a small hole is outvoted by the other lines; an open
-// sheet (a plane, a hair card) never gets an inside vote, since a line crosses it once
-// at most; a point between two nested shells is inside the outer one.
+// the crossings of each component separately; a half leaves the body when it crosses
+// some component an odd number of times. The line votes
+//   inside   when both halves leave the body (through one component or two),
+//   outside  when neither does (every component crossed an even number of times, or
+//            missed),
+//   nothing  when one does: the line went through a hole or past an open edge, so its
+//            parity says nothing.
+// The point is inside when the inside votes outnumber the outside votes. A ray through a
+// small hole is outvoted by the other lines; an open sheet (a plane, a hair card) never
+// gets an inside vote, since a line crosses it once at most; a point between two nested
+// shells is inside the outer one; a point where two open pieces meet (a sleeve sewn to a
+// shirt, each with an open edge along the seam) is inside, its lines leaving through
+// one piece forwards and the other backwards (counted per piece, as this test first
+// did, such lines abstained for both, and bones across the seam left the body).
 //
 // Why lines and not plain rays: with rays alone, a point near a large open sheet would
 // see odd counts on every ray towards it, and some hemisphere always holds most of any

@@ -121,6 +121,16 @@ TEST(InsideTest, SphereWithAHoleStillHoldsItsCentre) {
   EXPECT_FALSE(s.test.inside(Vec3(1.5f, 0, 0)));
 }
 
+TEST(InsideTest, TwoOpenHalvesMeetingAtASeamHoldTheirInside) {
+  // A sphere cut into two open hemispheres that are separate pieces (no shared vertex):
+  // most lines through the centre leave through one piece forwards, the other backwards.
+  const Mesh sphere = shapes::uv_sphere(Vec3::Zero(), 1.0f, 32, 48);
+  const Scene s(shapes::merged(shapes::without(sphere, [](const Vec3& c) { return c.z() > 0; }),
+                               shapes::without(sphere, [](const Vec3& c) { return c.z() <= 0; })));
+  check_points(s, [](const Vec3& p) { return banded(p.norm() - 1, 0.02f); });
+  for (float z : {-0.5f, 0.0f, 0.05f, 0.5f}) EXPECT_TRUE(s.test.inside(Vec3(0.1f, 0.0f, z))) << z;
+}
+
 TEST(InsideTest, OpenSheetHasNoInside) {
   const Scene s(shapes::sheet(1.0f, 16));
   std::mt19937 rng(2);

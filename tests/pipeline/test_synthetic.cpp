@@ -111,9 +111,8 @@ TEST(Synthetic, TPoseShouldersUnderClothesShells) {
   // A shirt and sleeves as separate overlapping shells: the lateral sweep reaches the
   // trunk's side over a few planes, with no merge event. The shoulders stayed 4-6 % of
   // stature medial when the jump was measured against the largest section so far;
-  // measured 2026-12-13 within 2.4 % (seed 11's right shoulder lands between shirt and
-  // sleeve, outside their union, and the refinement moves it to the nearest arm node
-  // inside; the others within 0.8 %).
+  // measured 2026-12-13 within 2.2 % (seed 11's right shoulder, where the sweep's
+  // boundary lies 2 % medial; the others within 1.1 %).
   for (uint64_t seed : {11u, 8u}) {
     GenOptions gen;
     gen.target_triangles = 30000;
@@ -129,7 +128,7 @@ TEST(Synthetic, HangingArmShouldersUnderClothesShells) {
   // Arms down in shirt and sleeves (separate overlapping shells): the arm chain's last
   // isoline ended on the arm's outer side, up to 7 % of stature lateral of the shoulder,
   // and the joint, outside the body, was then pulled down its chain (3.7-7.9 % off in
-  // all on these bodies). On the axis line: 0.8-2.8 % (measured 2026-12-13; the
+  // all on these bodies). On the axis line: 0.8-2.5 % (measured 2026-12-13; the
   // generator's arms-down shoulders sit ~2 % higher than the armpit rule puts them).
   for (uint64_t seed : {3u, 10u, 15u, 16u}) {
     GenOptions gen;
