@@ -228,7 +228,7 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.2-98.6 %,
     // on 30 more (seeds 100-109, three poses) 95.6-99.0 %, mean 97.7 % (the lowest: A-poses
     // with arms raised past 50 degrees, whose shoulders sit 2-4 % of stature lateral).
-    EXPECT_GE(fraction, 0.93) << "pose " << static_cast<int>(pose) << " seed " << seed;
+    EXPECT_GE(fraction, 0.97) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
                    std::to_string(fraction));
   });
@@ -236,14 +236,15 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
 
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
-  // these bodies skip the loader). Measured 2026-12-13: 91.5-98.2 % (mean 96.0 % over 12
-  // bodies); one artefact at a time 97.4-98.0 % on average (shells 96.5 %). What is left
-  // follows the joints: hips under a skirt and dense patches, shoulders under shells.
+  // these bodies skip the loader). Measured 2026-12-13: on these six 92.4-98.4 % (mean
+  // 96.5 % over 12 bodies, seeds 3, 5, 8, 11); one artefact at a time 97.3-98.0 % on
+  // average (shells 97.7 %). What is left follows the joints: hips under a skirt over a
+  // crotch hole and dense patches.
   Artefacts artefacts = Artefacts::all();
   artefacts.duplicate_vertices = false;
   for_each_pose_body(
       [](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
-        EXPECT_GE(label_agreement(body, r), 0.88) << "pose " << static_cast<int>(pose) << " seed " << seed;
+        EXPECT_GE(label_agreement(body, r), 0.92) << "pose " << static_cast<int>(pose) << " seed " << seed;
       },
       artefacts);
 }
