@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 
 #include "algo/inside_test.h"
@@ -107,21 +108,27 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+// Bodies of 30k triangles in shirt, sleeves and the other clothing shells: both
+// shoulders within `tolerance` of stature of the generator's.
+void expect_shoulders_under_shells(Pose pose, std::initializer_list<uint64_t> seeds, float tolerance) {
+  for (uint64_t seed : seeds) {
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    gen.artefacts.shells = true;
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = pose}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), tolerance * r.frame.stature) << joint_name(j) << " seed " << seed;
+  }
+}
+
 TEST(Synthetic, TPoseShouldersUnderClothesShells) {
   // A shirt and sleeves as separate overlapping shells: the lateral sweep reaches the
   // trunk's side over a few planes, with no merge event. The shoulders stayed 4-6 % of
   // stature medial when the jump was measured against the largest section so far;
   // measured 2026-12-13 within 2.2 % (seed 11's right shoulder, where the sweep's
   // boundary lies 2 % medial; the others within 1.1 %).
-  for (uint64_t seed : {11u, 8u}) {
-    GenOptions gen;
-    gen.target_triangles = 30000;
-    gen.artefacts.shells = true;
-    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::T}), gen);
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
-      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j) << " seed " << seed;
-  }
+  expect_shoulders_under_shells(Pose::T, {11u, 8u}, 0.03f);
 }
 
 TEST(Synthetic, HangingArmShouldersUnderClothesShells) {
@@ -130,15 +137,7 @@ TEST(Synthetic, HangingArmShouldersUnderClothesShells) {
   // and the joint, outside the body, was then pulled down its chain (3.7-7.9 % off in
   // all on these bodies). On the axis line: 0.8-2.5 % (measured 2026-12-13; the
   // generator's arms-down shoulders sit ~2 % higher than the armpit rule puts them).
-  for (uint64_t seed : {3u, 10u, 15u, 16u}) {
-    GenOptions gen;
-    gen.target_triangles = 30000;
-    gen.artefacts.shells = true;
-    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::Down}), gen);
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
-      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j) << " seed " << seed;
-  }
+  expect_shoulders_under_shells(Pose::Down, {3u, 10u, 15u, 16u}, 0.03f);
 }
 
 TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
