@@ -122,10 +122,10 @@ class DeltaStepper {
 
   std::vector<float> run(std::span<const SsspSeed> seeds) {
     Bins& mine = locals_.local();
+    if (seeds.empty()) return std::move(dist_);
     // The window starts at the lowest seed's bucket; later seeds go to theirs (or overflow).
     float lowest = kInf;
     for (const SsspSeed& s : seeds) lowest = std::min(lowest, s.distance);
-    if (seeds.empty()) return std::move(dist_);
     base_ = bucket_of(lowest);
     for (const SsspSeed& s : seeds)
       if (s.distance < dist_[s.vertex]) {
