@@ -195,7 +195,9 @@ void add_scene(pugi::xml_node root, const RigInput& rig, JointNaming naming) {
   body.append_attribute("type") = "NODE";
   pugi::xml_node instance = body.append_child("instance_controller");
   instance.append_attribute("url") = (std::string("#") + kSkinId).c_str();
-  instance.append_child("skeleton").text().set(("#" + collada_joint_sid(Joint::Pelvis, naming)).c_str());
+  std::string skeleton = "#";  // appended, not "#" + sid: GCC 12 warns (-Wrestrict) on that falsely
+  skeleton += collada_joint_sid(Joint::Pelvis, naming);
+  instance.append_child("skeleton").text().set(skeleton.c_str());
   root.append_child("scene").append_child("instance_visual_scene").append_attribute("url") = "#scene";
 }
 
