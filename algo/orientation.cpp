@@ -99,41 +99,71 @@ float median_along(const std::vector<Vec3>& points, const Vec3& axis) {
   return *mid;
 }
 
-// Intersection over union of the occupancy grid of `points` (in the frame of the three
-// axes) with its mirror image across the plane axes[0] = median. High for the sagittal
-// plane of a body, low across its height. Occupancy, not counts, so a densely sampled or
-// crumpled patch weighs no more than its extent.
-double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
-  Aabb box;
-  std::vector<Vec3> local(points.size());
+// Occupancy of `points` in cubic cells sized by their largest extent / `cells`, in the
+// frame of the three axes (local x = axes[0]). Along x the cells start at x0; along y
+// and z at the points' box. Occupancy, not counts, so a densely sampled or crumpled patch
+// weighs no more than its extent.
+struct OccupancyGrid {
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<uint8_t> cells;
+  size_t occupied = 0;
+  uint8_t at(int ix, int iy, int iz) const { return cells[(static_cast<size_t>(iz) * ny + iy) * nx + ix]; }
+
+  // Intersection over union with the grid's mirror image across the plane at half-cell h
+  // from x0 (cell i maps to h - 1 - i; |mirror(A)| = |A|, cells mirrored off the grid
+  // being empty there).
+  double mirrored_iou(int h) const {
+    size_t both = 0;
+    for (int iz = 0; iz < nz; ++iz)
+      for (int iy = 0; iy < ny; ++iy)
+        for (int ix = std::max(0, h - nx); ix < std::min(nx, h); ++ix) both += at(ix, iy, iz) & at(h - 1 - ix, iy, iz);
+    return occupied ? static_cast<double>(both) / static_cast<double>(2 * occupied - both) : 0.0;
+  }
+};
+
+struct GridFrame {
+  std::vector<Vec3> local;  // points in the axes' frame
+  Aabb box;                 // of `local`
+  float size = 0;           // cell edge
+};
+
+GridFrame grid_frame(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
+  GridFrame f;
+  f.local.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
-    local[i] = Vec3(axes[0].dot(points[i]), axes[1].dot(points[i]), axes[2].dot(points[i]));
-    box.extend(local[i]);
+    f.local[i] = Vec3(axes[0].dot(points[i]), axes[1].dot(points[i]), axes[2].dot(points[i]));
+    f.box.extend(f.local[i]);
   }
+  f.size = f.box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
+  return f;
+}
+
+// nx cells along x from x0 (points beyond fall into the end cells).
+OccupancyGrid occupancy(const GridFrame& f, float x0, int nx) {
+  OccupancyGrid g;
+  g.nx = nx;
+  g.ny = static_cast<int>(f.box.extent().y() / f.size) + 1;
+  g.nz = static_cast<int>(f.box.extent().z() / f.size) + 1;
+  g.cells.assign(static_cast<size_t>(g.nx) * g.ny * g.nz, 0);
+  for (const Vec3& p : f.local) {
+    const int ix = std::clamp(static_cast<int>(std::floor((p.x() - x0) / f.size)), 0, nx - 1);
+    const int iy = std::min(static_cast<int>((p.y() - f.box.lo.y()) / f.size), g.ny - 1);
+    const int iz = std::min(static_cast<int>((p.z() - f.box.lo.z()) / f.size), g.nz - 1);
+    g.cells[(static_cast<size_t>(iz) * g.ny + iy) * nx + ix] = 1;
+  }
+  g.occupied = static_cast<size_t>(std::count(g.cells.begin(), g.cells.end(), 1));
+  return g;
+}
+
+// Mirror symmetry of `points` across the plane axes[0] = median: high for the sagittal
+// plane of a body, low across its height. The grid is centred on the plane (an odd
+// number of cells along x, the middle one straddling it), so the mirror is exact.
+double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
+  const GridFrame f = grid_frame(points, axes, cells);
   const float plane = median_along(points, axes[0]);
-  // Cubic cells sized by the largest extent, grid centred on the mirror plane.
-  const float size = box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
-  const float half_width = std::max(plane - box.lo.x(), box.hi.x() - plane);
-  const int nx = 2 * static_cast<int>(std::ceil(half_width / size)) + 1;
-  const int ny = static_cast<int>(box.extent().y() / size) + 1;
-  const int nz = static_cast<int>(box.extent().z() / size) + 1;
-  std::vector<uint8_t> grid(static_cast<size_t>(nx) * ny * nz, 0);
-  auto index = [&](int ix, int iy, int iz) { return (static_cast<size_t>(iz) * ny + iy) * nx + ix; };
-  for (const Vec3& p : local) {
-    int ix = static_cast<int>(std::floor((p.x() - plane) / size + 0.5f)) + nx / 2;
-    int iy = static_cast<int>((p.y() - box.lo.y()) / size);
-    int iz = static_cast<int>((p.z() - box.lo.z()) / size);
-    grid[index(std::clamp(ix, 0, nx - 1), std::min(iy, ny - 1), std::min(iz, nz - 1))] = 1;
-  }
-  size_t both = 0, any = 0;
-  for (int iz = 0; iz < nz; ++iz)
-    for (int iy = 0; iy < ny; ++iy)
-      for (int ix = 0; ix < nx; ++ix) {
-        uint8_t a = grid[index(ix, iy, iz)], b = grid[index(nx - 1 - ix, iy, iz)];
-        both += a & b;
-        any += a | b;
-      }
-  return any ? static_cast<double>(both) / static_cast<double>(any) : 0.0;
+  const float half_width = std::max(plane - f.box.lo.x(), f.box.hi.x() - plane);
+  const int nx = 2 * static_cast<int>(std::ceil(half_width / f.size)) + 1;
+  return occupancy(f, plane - (static_cast<float>(nx / 2) + 0.5f) * f.size, nx).mirrored_iou(nx);
 }
 
 // Planes across `dir` at `spacing`, sliced and read into regions that keep any outline (a
@@ -309,40 +339,17 @@ Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
 // One occupancy grid, planes tried at half-cell steps: mirroring across the plane at
 // half-cell h maps lateral cell i to h - 1 - i, and |mirror(A)| = |A|.
 float mirror_plane_offset(const std::vector<Vec3>& pts, const Vec3& lateral, const Vec3& up, float stature, int cells) {
-  const std::array<Vec3, 3> axes = {lateral, up.cross(lateral), up};
-  Aabb box;
-  std::vector<Vec3> local(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    local[i] = Vec3(axes[0].dot(pts[i]), axes[1].dot(pts[i]), axes[2].dot(pts[i]));
-    box.extend(local[i]);
-  }
-  const float size = box.extent().maxCoeff() / static_cast<float>(cells) * 1.0001f;
-  const int nx = static_cast<int>(box.extent().x() / size) + 1, ny = static_cast<int>(box.extent().y() / size) + 1,
-            nz = static_cast<int>(box.extent().z() / size) + 1;
-  std::vector<uint8_t> grid(static_cast<size_t>(nx) * ny * nz, 0);
-  auto index = [&](int ix, int iy, int iz) { return (static_cast<size_t>(iz) * ny + iy) * nx + ix; };
-  for (const Vec3& p : local)
-    grid[index(std::min(static_cast<int>((p.x() - box.lo.x()) / size), nx - 1),
-               std::min(static_cast<int>((p.y() - box.lo.y()) / size), ny - 1),
-               std::min(static_cast<int>((p.z() - box.lo.z()) / size), nz - 1))] = 1;
-  const size_t occupied = static_cast<size_t>(std::count(grid.begin(), grid.end(), 1));
-  const int centre = static_cast<int>(std::lround(2 * (median_along(pts, lateral) - box.lo.x()) / size));
-  const int reach = static_cast<int>(std::ceil(2 * 0.15f * stature / size));
-  auto iou = [&](int h) {
-    size_t both = 0;
-    for (int iz = 0; iz < nz; ++iz)
-      for (int iy = 0; iy < ny; ++iy)
-        for (int ix = std::max(0, h - nx); ix < std::min(nx, h); ++ix)
-          both += grid[index(ix, iy, iz)] & grid[index(h - 1 - ix, iy, iz)];
-    return static_cast<double>(both) / static_cast<double>(2 * occupied - both);
-  };
+  const GridFrame f = grid_frame(pts, {lateral, up.cross(lateral), up}, cells);
+  const OccupancyGrid grid = occupancy(f, f.box.lo.x(), static_cast<int>(f.box.extent().x() / f.size) + 1);
+  const int centre = static_cast<int>(std::lround(2 * (median_along(pts, lateral) - f.box.lo.x()) / f.size));
+  const int reach = static_cast<int>(std::ceil(2 * 0.15f * stature / f.size));
   std::vector<double> score(2 * reach + 1);
-  tbb::parallel_for(0, 2 * reach + 1, [&](int i) { score[i] = iou(centre - reach + i); });
+  tbb::parallel_for(0, 2 * reach + 1, [&](int i) { score[i] = grid.mirrored_iou(centre - reach + i); });
   // Ties (a flat optimum) go to the plane nearest the median.
   int best = reach;
   for (int i = 0; i <= 2 * reach; ++i)
     if (score[i] > score[best] || (score[i] == score[best] && std::abs(i - reach) < std::abs(best - reach))) best = i;
-  return box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * size;
+  return f.box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * f.size;
 }
 
 }  // namespace
