@@ -112,9 +112,9 @@ TEST_F(RealModels, ArmsHoldNoLegVertices) {
 }
 
 TEST_F(RealModels, BonesStayInsideTheBody) {
-  // Every bone inside on the closed single-shell models and the low-poly ninja; the open
-  // multi-shell q_adventurer (inside = ray votes) keeps at most one outside with the TBB
-  // engine and none with OpenCL (2026-12-12). A bone left outside must be reported.
+  // Every bone inside on all seven, the open multi-shell q_adventurer included since a
+  // line leaving through two different pieces counts as leaving the body (it kept one
+  // outside with the TBB engine before, 2026-12-12). A bone left outside must be reported.
   for (const auto& [name, r] : *results_) {
     // In the canonical frame, like the pipeline: on open meshes the ray votes depend on
     // the frame.
@@ -128,7 +128,7 @@ TEST_F(RealModels, BonesStayInsideTheBody) {
         outside += inside.outside_fraction(a + 0.03f * d, b - 0.03f * d, 12) > 0;
       }
     EXPECT_EQ(outside, r.bones_outside) << name;
-    EXPECT_LE(outside, name == "q_adventurer" ? 1 : 0) << name;
+    EXPECT_EQ(outside, 0) << name;
     if (outside > 0) {
       const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(),
                                       [](const std::string& w) { return w.find("leave the body") != std::string::npos; });

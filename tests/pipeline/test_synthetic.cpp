@@ -74,7 +74,8 @@ TEST(Synthetic, MixedSetAccuracy) {
 
 // The same kind of set with every artefact (holes, noise, shells, skirt, specks, uneven
 // density, duplicated vertices) applied to each body with probability 1/2: the issue's
-// acceptance set. Measured 2026-12-12: 30/30, mean core 1.38 %, worst body 2.29 %.
+// acceptance set. Measured 2026-12-13: 30/30, mean core 1.13 %, worst body 1.71 % (1.38 /
+// 2.29 % on 2026-12-12).
 TEST(Synthetic, MixedSetWithArtefactsAccuracy) {
   ArchiveOptions archive = mixed_set();
   archive.gen.artefacts = Artefacts::all();
@@ -170,7 +171,8 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // degrees; seed 15's body 8 a crumpled dense shoe whose long contour pulled the feet's
 // centre back (forward reversed). The bodies of an archive do not depend on its count:
 // the first 25, 18, 4 and 9 hold them. Measured 2026-12-13 on 30 bodies each: all
-// scored, mean core 1.28 % (seed 6), 1.32 % (10), 1.29 % (14), 1.36 % (15); worst 2.48 %.
+// scored, mean core 1.14 % (seed 6), 1.12 % (10), 1.09 % (14), 1.17 % (15); worst 2.19 %
+// (1.28-1.36 % and 2.48 % before the clothing shells were bridged along their overlap).
 TEST(Synthetic, EveryArtefactOnEveryBody) {
   for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}}) {
     ArchiveOptions archive;
