@@ -13,6 +13,7 @@
 #include <bit>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 namespace bodyskel {
@@ -245,6 +246,38 @@ EndSections end_sections(const Mesh& mesh, const LevelSetEngine& engine, const A
   return out;
 }
 
+// Planes this far in from each end of the up axis (fractions of its extent) where a
+// standing body shows its two legs at one end and its head and neck at the other.
+constexpr std::array<float, 4> kLegPlanes = {0.05f, 0.10f, 0.15f, 0.20f};
+// Two regions are a pair of legs when the smaller has at least this share of the larger
+// (not a torso and an arm).
+constexpr float kLegPairRatio = 0.3f;
+
+// +1 when the low end of axis `a` holds the legs, -1 the high end: two regions of like
+// size on at least two of the kLegPlanes planes at that end and on none at the other.
+// Empty otherwise (legs together or under a dress to the floor). Catches what the two
+// end sections miss: a foot lifted off the floor, shoes fused by a skirt.
+std::optional<int> legs_end(const Mesh& mesh, const LevelSetEngine& engine, const Aabb& box, int a) {
+  const float extent = box.hi[a] - box.lo[a];
+  const float step = kLegPlanes[1] - kLegPlanes[0];
+  std::array<int, 2> pairs{};  // low end, high end
+  for (int end = 0; end < 2; ++end) {
+    const float first = end == 0 ? box.lo[a] + kLegPlanes.front() * extent : box.hi[a] - kLegPlanes.back() * extent;
+    const LevelSpacing spacing{first, step * extent, static_cast<uint32_t>(kLegPlanes.size())};
+    for (const PlaneSection& plane : loose_sections(mesh, engine, Vec3::Unit(a), spacing, extent).planes) {
+      std::vector<float> areas;
+      for (const Region& r : plane.regions)
+        if (r.kept) areas.push_back(r.area);
+      std::sort(areas.rbegin(), areas.rend());
+      while (!areas.empty() && areas.back() < 0.1f * areas.front()) areas.pop_back();
+      pairs[end] += areas.size() == 2 && areas[1] >= kLegPairRatio * areas[0];
+    }
+  }
+  if (pairs[0] >= 2 && pairs[1] == 0) return 1;
+  if (pairs[1] >= 2 && pairs[0] == 0) return -1;
+  return std::nullopt;
+}
+
 // Up to this ratio of the two longest extents, either may be the stature (see detect_up).
 constexpr float kSpanOverStature = 1.3f;
 // End sections this many times larger along one axis than along the other mark it as
@@ -285,9 +318,10 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const Surfa
       ends = other;
     }
   }
-  // Sign: two feet at the bottom, one head at the top.
+  // Sign: two feet at the bottom, one head at the top; else two legs above the bottom.
   source = "geometry";
   if (ends.two_feet_at_one_end()) return SignedAxis{static_cast<Axis>(up), ends.regions[0] == 2 ? 1 : -1};
+  if (const std::optional<int> sign = legs_end(mesh, engine, box, up)) return SignedAxis{static_cast<Axis>(up), *sign};
   if (mesh.meta.declared_up && static_cast<int>(mesh.meta.declared_up->axis) == up) {
     source = "file";
     return *mesh.meta.declared_up;

@@ -169,12 +169,14 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // section, read lying on its side by the mirror-symmetry fallback; seed 14's body 3 has
 // a crumpled dense patch that took most area samples and turned the mirror plane by 90
 // degrees; seed 15's body 8 a crumpled dense shoe whose long contour pulled the feet's
-// centre back (forward reversed). The bodies of an archive do not depend on its count:
-// the first 25, 18, 4 and 9 hold them. Measured 2026-12-13 on 30 bodies each: all
+// centre back (forward reversed); seed 33's body 9 stands on its longer leg (one shoe at
+// the floor's section), in a skirt whose area below mid-height outweighed the arms above:
+// it was read upside down (19.8 % error) until the legs above the floor were counted. The
+// bodies of an archive do not depend on its count: the first 25, 18, 4, 9 and 10 hold them. Measured 2026-12-13 on 30 bodies each: all
 // scored, mean core 1.14 % (seed 6), 1.12 % (10), 1.09 % (14), 1.17 % (15); worst 2.19 %
 // (1.28-1.36 % and 2.48 % before the clothing shells were bridged along their overlap).
 TEST(Synthetic, EveryArtefactOnEveryBody) {
-  for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}}) {
+  for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}, {33, 10}}) {
     ArchiveOptions archive;
     archive.count = count;
     archive.seed = seed;
