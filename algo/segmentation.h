@@ -53,8 +53,11 @@ struct SegmentationOptions {
   // fraction of stature below the arm's underside at the boundary.
   float armpit_margin = 0.02f;
   // Crotch heights outside this range (fractions of stature above the floor) mean the
-  // legs were not seen separating (skirt, coat) or the shape is no standing body.
-  float min_crotch = 0.25f, max_crotch = 0.7f;
+  // legs were not seen separating (skirt, coat) or the shape is no standing body. 0.2:
+  // cartoon proportions (a head a third of the stature) on bent knees put the crotch at
+  // 0.23 (0.25 sent such a body to the proportional fallback, 9 % error); a skirt or coat
+  // around the legs is caught whatever its hem height (legs met inside an enclosing shell).
+  float min_crotch = 0.2f, max_crotch = 0.7f;
   // Manual assist (paper 3.3.1 (5)): the hip height as a fraction of stature above the
   // floor. Used when the legs cannot be separated by the slices.
   std::optional<float> hip_height;

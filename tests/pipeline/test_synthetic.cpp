@@ -109,6 +109,22 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {
+  // A cartoon body (head a third of the stature) on bent knees: its legs meet at 23 % of
+  // the stature, below the plausible range's old floor of 25 %, and the hips came from the
+  // proportional fallback (9.0 % error). Measured 2026-12-13: 1.8 %.
+  ArchiveOptions archive;
+  archive.count = 1;
+  archive.seed = 61;
+  archive.random_frame = true;
+  archive.body.cartoon = true;
+  archive.gen.target_triangles = 20000;
+  archive.format = "obj";
+  const nlohmann::json summary = score_archive(archive);
+  EXPECT_EQ(summary["scored"], 1) << summary.dump();
+  EXPECT_LE(summary["mean_core"].get<double>(), 2.5) << summary.dump();
+}
+
 // Bodies of 30k triangles in shirt, sleeves and the other clothing shells: both
 // shoulders within `tolerance` of stature of the generator's.
 void expect_shoulders_under_shells(Pose pose, std::initializer_list<uint64_t> seeds, float tolerance) {
