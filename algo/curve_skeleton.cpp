@@ -62,11 +62,17 @@ std::vector<float> part_distances(const Mesh& mesh, const EdgeGraph& g, const st
   for (const auto& shell : shells) {
     if (shell.size() < kMinShell || dist[shell[0]] < kInf) continue;
     const std::vector<uint32_t> from = subsample(reached, kBridgeSamples), to = subsample(shell, kBridgeSamples / 4);
+    // Each sample continues the distance of its nearest reached sample across the straight
+    // gap. Not the least reached distance plus gap over all samples: that jumps through the
+    // air from wherever the reached distances are low, so next to a crumpled patch (whose
+    // edge paths run far longer than straight lines) the shell's distances fell among the
+    // patch's and its isolines among the patch's pieces.
     std::vector<SsspSeed> seeds;
     for (uint32_t v : to) {
-      float best = kInf;
-      for (uint32_t u : from) best = std::min(best, dist[u] + (mesh.positions[u] - mesh.positions[v]).norm());
-      seeds.push_back({v, best});
+      float gap = kInf, at = 0;
+      for (uint32_t u : from)
+        if (const float d = (mesh.positions[u] - mesh.positions[v]).norm(); d < gap) gap = d, at = dist[u];
+      seeds.push_back({v, at + gap});
     }
     const std::vector<float> local = delta_stepping(g, seeds, opt);
     for (uint32_t v : shell)

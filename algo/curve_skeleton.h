@@ -10,9 +10,9 @@
 //
 // Parts made of several shells (clothes over skin, a shoe apart from the leg) are
 // bridged: a shell the distance wave cannot reach over mesh edges is entered at sampled
-// points, each starting at the least reached distance plus straight gap to it, so its
-// isolines continue the reached ones' rings (entered at one point, a sleeve's isolines
-// were circles around that point).
+// points, each starting at its nearest reached point's distance plus the straight gap, so
+// its isolines continue the reached ones' rings (entered at one point, a sleeve's
+// isolines were circles around that point).
 #pragma once
 
 #include "algo/level_sets.h"

@@ -255,10 +255,10 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
 
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
-  // these bodies skip the loader). Measured 2026-12-13: on these six 92.4-98.4 % (mean
-  // 96.5 % over 12 bodies, seeds 3, 5, 8, 11); one artefact at a time 97.3-98.0 % on
-  // average (shells 97.7 %). What is left follows the joints: hips under a skirt over a
-  // crotch hole and dense patches.
+  // these bodies skip the loader). Measured 2026-12-13: on these six 92.7-98.3 % (mean
+  // 96.3 % over 12 bodies, seeds 3, 5, 8, 11, the lowest 90.9 %); one artefact at a time
+  // 97.3-98.0 % on average (shells 97.6 %). What is left follows the joints and the legs'
+  // axes: hips under a skirt over a crotch hole and dense patches.
   Artefacts artefacts = Artefacts::all();
   artefacts.duplicate_vertices = false;
   for_each_pose_body(
