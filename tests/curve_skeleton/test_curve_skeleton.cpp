@@ -290,8 +290,8 @@ TEST(CurveSkeleton, OpenClAndTbbNodesAgree) {
 TEST(CurveSkeleton, ASleeveShellContinuesTheRings) {
   // A sleeve: a second, wider capsule over the upper part of the first, joined to it by
   // no edge. Entered at one point (the nearest to the reached surface), its isolines were
-  // circles around that point, their centres off to one side; entered all along the
-  // overlap, they are rings round the axis.
+  // circles around that point, their centres off to one side; entered at many points,
+  // each continuing its nearest reached point's distance, they are rings round the axis.
   const float wide = 1.15f * kRadius;
   TubeMesh lower = capsule(kRadius, 0.6f - 2 * kRadius, 48, 12, 60);
   TubeMesh upper = capsule(wide, 0.5f - 2 * wide, 48, 12, 50);

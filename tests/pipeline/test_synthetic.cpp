@@ -188,9 +188,10 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // centre back (forward reversed); seed 33's body 9 stands on its longer leg (one shoe at
 // the floor's section), in a skirt whose area below mid-height outweighed the arms above:
 // it was read upside down (19.8 % error) until the legs above the floor were counted. The
-// bodies of an archive do not depend on its count: the first 25, 18, 4, 9 and 10 hold them. Measured 2026-12-13 on 30 bodies each: all
-// scored, mean core 1.14 % (seed 6), 1.12 % (10), 1.09 % (14), 1.17 % (15); worst 2.19 %
-// (1.28-1.36 % and 2.48 % before the clothing shells were bridged along their overlap).
+// bodies of an archive do not depend on its count: the first 25, 18, 4, 9 and 10 hold
+// them. Measured 2026-12-13 on 30 bodies each: all scored, mean core 1.15 % (seed 6),
+// 1.11 % (10), 1.13 % (14), 1.13 % (15); worst 2.08 % (1.28-1.36 % and 2.48 % before the
+// clothing shells were bridged).
 TEST(Synthetic, EveryArtefactOnEveryBody) {
   for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}, {33, 10}}) {
     ArchiveOptions archive;
