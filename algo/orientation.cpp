@@ -215,8 +215,8 @@ std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engi
   return out;
 }
 
-// Cross-sections near both ends of an axis: how many separate regions each plane shows,
-// not counting crumbs under a tenth of the largest, and the largest one's area.
+// Cross-sections near both ends of an axis: how many separate regions each plane shows
+// (body_region_areas) and the largest one's area.
 struct EndSections {
   std::array<int, 2> regions{};    // low end, high end
   std::array<float, 2> largest{};  // area of the largest region
@@ -225,6 +225,17 @@ struct EndSections {
   }
   float area() const { return largest[0] + largest[1]; }
 };
+
+// Areas of a plane's kept regions, largest first, without crumbs under a tenth of the
+// largest.
+std::vector<float> body_region_areas(const PlaneSection& plane) {
+  std::vector<float> areas;
+  for (const Region& r : plane.regions)
+    if (r.kept) areas.push_back(r.area);
+  std::sort(areas.rbegin(), areas.rend());
+  while (!areas.empty() && areas.back() < 0.1f * areas.front()) areas.pop_back();
+  return areas;
+}
 
 // End sections of axis `a`, 3 % of the extent in. Regions, not mesh pieces: shoes or
 // clothes as separate shells, a hole, or a densely scanned patch do not change what a
@@ -236,12 +247,9 @@ EndSections end_sections(const Mesh& mesh, const LevelSetEngine& engine, const A
   const std::vector<PlaneSection> planes = loose_sections(mesh, engine, dir, spacing, extent).planes;
   EndSections out;
   for (int end = 0; end < 2; ++end) {
-    const std::vector<Region>& regions = planes[end].regions;
-    float& largest = out.largest[end];
-    for (const Region& r : regions)
-      if (r.kept) largest = std::max(largest, r.area);
-    out.regions[end] = static_cast<int>(
-        std::count_if(regions.begin(), regions.end(), [&](const Region& r) { return r.kept && r.area >= 0.1f * largest; }));
+    const std::vector<float> areas = body_region_areas(planes[end]);
+    out.regions[end] = static_cast<int>(areas.size());
+    out.largest[end] = areas.empty() ? 0.0f : areas.front();
   }
   return out;
 }
@@ -265,11 +273,7 @@ std::optional<int> legs_end(const Mesh& mesh, const LevelSetEngine& engine, cons
     const float first = end == 0 ? box.lo[a] + kLegPlanes.front() * extent : box.hi[a] - kLegPlanes.back() * extent;
     const LevelSpacing spacing{first, step * extent, static_cast<uint32_t>(kLegPlanes.size())};
     for (const PlaneSection& plane : loose_sections(mesh, engine, Vec3::Unit(a), spacing, extent).planes) {
-      std::vector<float> areas;
-      for (const Region& r : plane.regions)
-        if (r.kept) areas.push_back(r.area);
-      std::sort(areas.rbegin(), areas.rend());
-      while (!areas.empty() && areas.back() < 0.1f * areas.front()) areas.pop_back();
+      const std::vector<float> areas = body_region_areas(plane);
       pairs[end] += areas.size() == 2 && areas[1] >= kLegPairRatio * areas[0];
     }
   }
