@@ -43,6 +43,8 @@ struct SkeletonNode {
   uint32_t pieces = 0;           // pieces of the isoline
   // Centrality: mean and standard deviation of |point - centroid| over the main piece(s).
   float radius_mean = 0, radius_spread = 0;
+  // Round: the points' distances from the centre vary by less than `fraction` of their mean.
+  bool round(float fraction) const { return radius_spread < fraction * radius_mean; }
 };
 
 struct PartSkeleton {

@@ -77,7 +77,7 @@ std::optional<ChainFit> fit_chain(const Chain& chain, const NodeWindow& w) {
       if (!pts.empty()) break;
       continue;
     }
-    if (!w.rings_only || node.radius_spread < kRingSpread * node.radius_mean) pts.push_back(node.position);
+    if (!w.rings_only || node.round(kRingSpread)) pts.push_back(node.position);
   }
   const std::optional<Line> line = fit_line(pts);
   if (!line) return std::nullopt;

@@ -25,7 +25,7 @@ Bone flesh_axis(const PartSkeleton& limb, const Bone& bone, const LimbFleshOptio
   for (size_t i = 0, n = limb.axis_count(); i < n; ++i) {
     const SkeletonNode& node = limb.nodes[i];
     const float t = nearest_on_segment(node.position, bone.a, bone.b).t;
-    if (t >= opt.axis_from && t <= opt.axis_to && node.radius_spread < opt.max_spread * node.radius_mean)
+    if (t >= opt.axis_from && t <= opt.axis_to && node.round(opt.max_spread))
       nodes.push_back(node.position);
   }
   if (nodes.size() < opt.min_axis_nodes) return bone;
