@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 
 namespace bodyskel {
 
@@ -50,6 +52,32 @@ float weighted_median(const Histogram& h, float bin_width) {
   return 0.0f;
 }
 
+// A limb's upper bone with the frame its angular sectors are counted in: e1, e2 span the
+// plane across the bone (any fixed pair does; the sectors only need to be the same for
+// the measuring and the labelling pass).
+struct SectorFrame {
+  Bone bone;
+  Vec3 e1 = Vec3::UnitX(), e2 = Vec3::UnitY();
+  uint32_t sectors = 1;
+
+  SectorFrame() = default;
+  SectorFrame(const Bone& b, uint32_t count) : bone(b), sectors(std::max<uint32_t>(count, 1)) {
+    const Vec3 axis = (b.b - b.a).normalized();
+    if (!axis.allFinite()) return;
+    // Canonical x across the bone, or y for a bone that runs along x (a T-pose arm).
+    Vec3 across = Vec3::UnitX() - axis.x() * axis;
+    if (across.norm() < 0.5f) across = Vec3::UnitY() - axis.y() * axis;
+    e1 = across.normalized();
+    e2 = axis.cross(e1);
+  }
+  // The sector of p, whose nearest point on the bone is s.
+  uint32_t sector(const Vec3& p, const SegmentPoint& s) const {
+    const Vec3 w = p - (bone.a + s.t * (bone.b - bone.a));
+    const float turn = (std::atan2(w.dot(e2), w.dot(e1)) + std::numbers::pi_v<float>) / (2.0f * std::numbers::pi_v<float>);
+    return std::min(sectors - 1, static_cast<uint32_t>(turn * static_cast<float>(sectors)));
+  }
+};
+
 }  // namespace
 
 void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
@@ -57,21 +85,24 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle. The
   // upper bone on the limb's axis; the narrow joint ends the next bone.
-  std::array<Bone, kPartCount> upper;
+  std::array<SectorFrame, kPartCount> upper;
   std::array<Vec3, kPartCount> narrow;
   for (int q = 1; q < kPartCount; ++q) {
     const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
-    upper[q] = flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt);
+    upper[q] = SectorFrame(flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt),
+                           opt.sectors);
     narrow[q] = joints[chain[2]];
   }
+  const uint32_t sectors = upper[1].sectors;
   // Each limb's surface near the root half of its bone: a third of each of its triangles'
-  // area (all three corners on the limb) at each corner's distance from the bone, all limbs
-  // in one parallel pass. A limb's relabelling below changes only its own and torso
-  // labels, so every radius can come from the labels as given.
+  // area (all three corners on the limb) at each corner's distance from the bone, by
+  // sector, all limbs in one parallel pass. A limb's relabelling below changes only its
+  // own and torso labels, so every radius can come from the labels as given.
   std::array<float, kPartCount> bin_width{};
-  for (int q = 1; q < kPartCount; ++q) bin_width[q] = (upper[q].b - upper[q].a).norm() / static_cast<float>(kBins);
-  using Histograms = std::array<Histogram, kPartCount>;
-  tbb::enumerable_thread_specific<Histograms> local([] { return Histograms{}; });
+  for (int q = 1; q < kPartCount; ++q) bin_width[q] = (upper[q].bone.b - upper[q].bone.a).norm() / static_cast<float>(kBins);
+  // Histograms [part][sector], flattened.
+  using Histograms = std::vector<Histogram>;
+  tbb::enumerable_thread_specific<Histograms> local([&] { return Histograms(kPartCount * sectors, Histogram{}); });
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.triangle_count()), [&](const tbb::blocked_range<uint32_t>& r) {
     Histograms& mine = local.local();
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
@@ -80,19 +111,32 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
       if (q == torso || q >= kPartCount || labels[f[1]] != q || labels[f[2]] != q || !(bin_width[q] > 0)) continue;
       const double third = mesh.triangle_area(t) / 3.0;
       for (uint32_t v : f) {
-        const SegmentPoint s = nearest_on_segment(mesh.positions[v], upper[q].a, upper[q].b);
+        const Vec3& p = mesh.positions[v];
+        const SegmentPoint s = nearest_on_segment(p, upper[q].bone.a, upper[q].bone.b);
         if (s.t >= opt.radius_from && s.t <= opt.radius_to)
-          mine[q][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
+          mine[q * sectors + upper[q].sector(p, s)][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
       }
     }
   });
-  // 0: no limb surface along the bone (or a degenerate bone): the cut stays.
-  std::array<float, kPartCount> radius{};
+  // radius[q * sectors + k]. A limb without surface along the bone (or with a degenerate
+  // bone) has no median: its cut stays.
+  std::vector<float> radius(kPartCount * sectors, 0.0f);
+  std::array<bool, kPartCount> measured{};
   for (int q = 1; q < kPartCount; ++q) {
-    Histogram sum{};
+    Histograms sum(sectors, Histogram{});
+    Histogram whole{};
     for (const Histograms& h : local)
-      for (size_t i = 0; i < kBins; ++i) sum[i] += h[q][i];
-    radius[q] = opt.tolerance * weighted_median(sum, bin_width[q]);
+      for (uint32_t k = 0; k < sectors; ++k)
+        for (size_t i = 0; i < kBins; ++i) {
+          sum[k][i] += h[q * sectors + k][i];
+          whole[i] += h[q * sectors + k][i];
+        }
+    const float limb = weighted_median(whole, bin_width[q]);
+    measured[q] = limb > 0;
+    for (uint32_t k = 0; k < sectors; ++k) {
+      const float own = weighted_median(sum[k], bin_width[q]);
+      radius[q * sectors + k] = opt.tolerance * (own > 0 ? own : limb);
+    }
   }
   // The limbs one after another, per vertex: each reads and writes only its own label, so
   // one pass over the vertices does what a pass per limb would.
@@ -100,12 +144,13 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
     uint8_t label = labels[v];
     const Vec3& p = mesh.positions[v];
     for (int q = 1; q < kPartCount; ++q) {
-      if (radius[q] <= 0 || (label != torso && label != q)) continue;
-      const SegmentPoint s = nearest_on_segment(p, upper[q].a, upper[q].b);
-      if (label == torso && s.distance < radius[q]) {
+      if (!measured[q] || (label != torso && label != q)) continue;
+      const SegmentPoint s = nearest_on_segment(p, upper[q].bone.a, upper[q].bone.b);
+      const float r = radius[q * sectors + upper[q].sector(p, s)];
+      if (label == torso && s.distance < r) {
         label = static_cast<uint8_t>(q);
-      } else if (label == q && s.distance > radius[q] && s.t < 0.5f &&
-                 s.distance < nearest_on_segment(p, upper[q].b, narrow[q]).distance) {
+      } else if (label == q && s.distance > r && s.t < 0.5f &&
+                 s.distance < nearest_on_segment(p, upper[q].bone.b, narrow[q]).distance) {
         label = torso;
       }
     }

@@ -17,7 +17,9 @@
 // would tilt and shift the capsule by as much and hand a band of the shoulder cap or the
 // groin to the wrong side. Measured on synthetic bodies against the generator's flesh
 // labels (2026-12-13, 12 bodies, T / A / arms down): planar cuts 87-90 %, capsule on the
-// bones 93.6-99.1 % (mean 96.5), capsule on the fitted axes 97.3-98.6 % (mean 98.0).
+// bones 93.6-99.1 % (mean 96.5), capsule on the fitted axes 97.3-98.6 % (mean 98.0). The
+// capsule's radius is measured per angular sector around the bone (the flesh of a limb's
+// root is not round).
 #pragma once
 
 #include "algo/curve_skeleton.h"
@@ -39,6 +41,16 @@ struct LimbFleshOptions {
   float tolerance = 1.3f;
   float radius_from = 0.1f;
   float radius_to = 0.4f;
+  // ... measured in this many equal angular sectors around the bone, each its own median
+  // (a sector without limb surface takes the whole limb's): the top of a thigh reaches
+  // farther on the hip's side than between the legs, an upper arm's root farther over the
+  // deltoid than into the armpit, and one radius all round gave the hip's side to the
+  // torso and the inner thigh's top to the leg. Default 8; measured 2026-12-13 against
+  // the generator's labels (18 bodies per set, seeds 100-105, three poses): one radius /
+  // 8 sectors: clean 97.5 / 97.7 %, every artefact at once 94.5 / 96.2 %, uneven density
+  // 95.4 / 97.3 %, holes 96.8 / 97.3 %, shells 97.1 / 97.5 % (4, 12, 16 sectors within
+  // 0.3 % of 8).
+  uint32_t sectors = 8;
   // The axis: a line through the limb's axis nodes (CurveSkeleton) that project onto
   // [axis_from, axis_to] of the bone and whose isolines are round (radius_spread below
   // max_spread of radius_mean: a hole or a clothing seam makes an isoline ragged and its

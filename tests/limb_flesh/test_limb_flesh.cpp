@@ -60,15 +60,20 @@ void add_axis_nodes(Arm& a, int count, float spread) {
 }
 
 // Shoulder and elbow 0.06 off the tube's axis (+y), a torso probe 0.11 from the axis on
-// the other side: within 1.3 x 0.1 of the axis, 0.17 from the bone.
+// the other side: within 1.3 x 0.1 of the axis, 0.17 from the bone. Measured with one
+// radius all round (per sector the radius on the probe's side would grow by the offset and
+// hide where the capsule's axis is).
 struct OffAxisArm {
   Arm arm = tube_arm();
   uint32_t probe = 0;
+  LimbFleshOptions options;
   OffAxisArm() {
     arm.joints[Joint::LeftShoulder] = Vec3(0, 0.06f, 0);
     arm.joints[Joint::LeftElbow] = Vec3(1, 0.06f, 0);
     probe = arm.add(Vec3(0.3f, -0.11f, 0), kTorso);
+    options.sectors = 1;
   }
+  void follow() { follow_limb_flesh(arm.mesh, arm.joints, arm.skeleton, arm.labels, options); }
 };
 
 TEST(LimbFlesh, MovesTheBoundaryToTheCapsule) {
@@ -99,13 +104,33 @@ TEST(LimbFlesh, RadiusFollowsTheLimbAndTheTolerance) {
   }
 }
 
+TEST(LimbFlesh, RadiusIsMeasuredPerSectorAroundTheBone) {
+  // The tube flattened to an ellipse, 0.1 across y and 0.15 across z: one radius all round
+  // (the median, ~0.125, capsule ~0.16) would take the probe at 0.14 along y and leave the
+  // one at 0.18 along z; per sector they are 0.13 along y and 0.195 along z.
+  Arm a = tube_arm();
+  for (uint32_t v = 0; v < 39 * 16; ++v) a.mesh.positions[v].z() *= 1.5f;
+  const uint32_t beside = a.add(Vec3(0.3f, 0.14f, 0), kTorso);
+  const uint32_t above = a.add(Vec3(0.3f, 0, 0.18f), kTorso);
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  EXPECT_EQ(a.labels[beside], kTorso);
+  EXPECT_EQ(a.labels[above], kArm);
+  LimbFleshOptions one;
+  one.sectors = 1;
+  Arm b = a;
+  b.labels[beside] = b.labels[above] = kTorso;
+  follow_limb_flesh(b.mesh, b.joints, b.skeleton, b.labels, one);
+  EXPECT_EQ(b.labels[beside], kArm);
+  EXPECT_EQ(b.labels[above], kTorso);
+}
+
 TEST(LimbFlesh, CapsuleFollowsTheAxisNodesNotTheJoints) {
   OffAxisArm off;
   Arm& a = off.arm;
-  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  off.follow();
   EXPECT_EQ(a.labels[off.probe], kTorso);  // no nodes: the capsule on the shifted bone
   add_axis_nodes(a, 14, 0.0f);            // to 0.675: the window 0.15 .. 0.7 holds 11
-  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  off.follow();
   EXPECT_EQ(a.labels[off.probe], kArm);
   for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(a.labels[v], kArm) << v;
 }
@@ -114,21 +139,22 @@ TEST(LimbFlesh, RaggedOrTooFewNodesLeaveTheCapsuleOnTheBone) {
   {
     OffAxisArm off;
     add_axis_nodes(off.arm, 14, 0.011f);  // spread above 10 % of the radius
-    follow_limb_flesh(off.arm.mesh, off.arm.joints, off.arm.skeleton, off.arm.labels);
+    off.follow();
     EXPECT_EQ(off.arm.labels[off.probe], kTorso);
   }
   {
     OffAxisArm off;
     add_axis_nodes(off.arm, 8, 0.0f);  // to 0.375: five in the window, six needed
-    follow_limb_flesh(off.arm.mesh, off.arm.joints, off.arm.skeleton, off.arm.labels);
+    off.follow();
     EXPECT_EQ(off.arm.labels[off.probe], kTorso);
   }
 }
 
 TEST(LimbFlesh, RadiusIsWeighedByAreaNotByVertexCount) {
   // A finely meshed bump at distance 0.15 over a small patch of the window, with more
-  // vertices than the tube has there: by count the median radius would be 0.15 (capsule
-  // 0.195), by area it stays 0.1 (capsule 0.13). A torso probe at 0.17 tells which.
+  // vertices than the tube has in its sector: by count the sector's median radius would be
+  // 0.15 (capsule 0.195), by area it stays 0.1 (capsule 0.13). A torso probe at 0.17 on
+  // the bump's side tells which.
   Arm a = tube_arm();
   constexpr int kBump = 30;
   const uint32_t base = a.mesh.vertex_count();
@@ -141,7 +167,7 @@ TEST(LimbFlesh, RadiusIsWeighedByAreaNotByVertexCount) {
       a.mesh.triangles.push_back({p, p + kBump + 1, p + 1});
       a.mesh.triangles.push_back({p + 1, p + kBump + 1, p + kBump + 2});
     }
-  const uint32_t probe = a.add(Vec3(0.3f, 0, -0.17f), kTorso);
+  const uint32_t probe = a.add(Vec3(0.3f, 0, 0.17f), kTorso);
   follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
   EXPECT_EQ(a.labels[probe], kTorso);
 }
