@@ -237,13 +237,6 @@ std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const Plan
 
 namespace {
 
-// A component's section under this fraction of its last whole one is what a plane through
-// the rim of a shell or the edge of a hole leaves of it (a few arcs the gap closing could
-// close, off its outline); the sweep bridges past it as past a vanished section. A shoe's
-// rim cut a foot's 8e-3 H^2 to three crumbs of 9e-5 H^2 in all, and the ankle above
-// started a new component, leaving the foot to no part.
-constexpr float kScrapFraction = 0.1f;
-
 bool regions_overlap(const PlaneSection& pa, const Region& a, const PlaneSection& pb, const Region& b) {
   if (!boxes_overlap(a.lo, a.hi, b.lo, b.hi)) return false;
   for (uint32_t la : a.loops)
@@ -291,27 +284,36 @@ uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
 Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes) {
   Sweep sweep;
   sweep.region_component.resize(planes.size());
-  // Per component: the last plane with a region of it, and the last plane where its
-  // section was whole (at least kScrapFraction of the whole one before) with that area.
-  // A later region may continue it from either (bridging).
-  std::vector<uint32_t> last_plane, whole_plane;
-  std::vector<float> whole_area;
   for (size_t k = 0; k < planes.size(); ++k) {
     const PlaneSection& plane = planes[k];
     sweep.region_component[k].assign(plane.regions.size(), UINT32_MAX);
+    // Links to plane k-1 first: they tell which components go on into this plane.
+    std::vector<std::vector<uint32_t>> below_links(plane.regions.size());
+    std::vector<bool> continues(sweep.components.size(), false);
+    if (k > 0) {
+      const PlaneSection& below = planes[k - 1];
+      for (size_t j = 0; j < plane.regions.size(); ++j) {
+        if (!plane.regions[j].kept) continue;
+        for (size_t i = 0; i < below.regions.size(); ++i) {
+          const uint32_t c = sweep.region_component[k - 1][i];
+          if (c == UINT32_MAX || !regions_overlap(plane, plane.regions[j], below, below.regions[i])) continue;
+          below_links[j].push_back(c);
+          continues[sweep.owner(c, static_cast<uint32_t>(k - 1))] = true;
+        }
+      }
+    }
     for (size_t j = 0; j < plane.regions.size(); ++j) {
       const Region& region = plane.regions[j];
       if (!region.kept) continue;
       std::vector<uint32_t> linked;
-      // Plane k-1, then planes further down for components last seen there.
-      for (size_t d = 1; d <= std::min<size_t>(k, bridged_planes + 1); ++d) {
-        const PlaneSection& below = planes[k - d];
-        for (size_t i = 0; i < below.regions.size(); ++i) {
+      for (uint32_t c : below_links[j]) linked.push_back(sweep.owner(c, static_cast<uint32_t>(k)));
+      // Planes further down, for components that do not go on through plane k-1.
+      for (size_t d = 2; d <= std::min<size_t>(k, bridged_planes + 1); ++d) {
+        const PlaneSection& lower = planes[k - d];
+        for (size_t i = 0; i < lower.regions.size(); ++i) {
           const uint32_t c = sweep.region_component[k - d][i];
-          if (c == UINT32_MAX) continue;
-          const uint32_t alive = sweep.owner(c, static_cast<uint32_t>(k));
-          if (d > 1 && last_plane[alive] != k - d && whole_plane[alive] != k - d) continue;
-          if (regions_overlap(plane, region, below, below.regions[i])) linked.push_back(alive);
+          if (c == UINT32_MAX || continues[sweep.owner(c, static_cast<uint32_t>(k - 1))]) continue;
+          if (regions_overlap(plane, region, lower, lower.regions[i])) linked.push_back(sweep.owner(c, static_cast<uint32_t>(k)));
         }
       }
       std::sort(linked.begin(), linked.end());
@@ -323,9 +325,6 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, u
         born.birth_plane = static_cast<uint32_t>(k);
         born.birth_centroid = region.centroid;
         sweep.components.push_back(born);
-        last_plane.push_back(static_cast<uint32_t>(k));
-        whole_plane.push_back(static_cast<uint32_t>(k));
-        whole_area.push_back(0.0f);
       } else {
         comp = *std::max_element(linked.begin(), linked.end(), [&](uint32_t a, uint32_t b) {
           return sweep.components[a].volume < sweep.components[b].volume;
@@ -338,17 +337,9 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, u
           }
       }
       sweep.region_component[k][j] = comp;
-      last_plane[comp] = static_cast<uint32_t>(k);
       sweep.components[comp].volume += static_cast<double>(region.area) * spacing;
       sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, region.area);
     }
-    // Sections of each component on this plane; whole unless a scrap of its last whole one.
-    std::vector<float> area(sweep.components.size(), 0.0f);
-    for (size_t j = 0; j < plane.regions.size(); ++j)
-      if (const uint32_t c = sweep.region_component[k][j]; c != UINT32_MAX)
-        area[sweep.owner(c, static_cast<uint32_t>(k))] += plane.regions[j].area;
-    for (uint32_t c = 0; c < area.size(); ++c)
-      if (area[c] > 0 && area[c] >= kScrapFraction * whole_area[c]) whole_plane[c] = static_cast<uint32_t>(k), whole_area[c] = area[c];
     if (k > 0) absorb_swallowed(planes, k, sweep);
   }
   return sweep;

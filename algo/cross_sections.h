@@ -115,11 +115,11 @@ struct Sweep {
 // Tracks kept regions from the first plane to the last. Regions of consecutive planes are
 // linked when they overlap. A region linked to no earlier region starts a component; one
 // linked to several merges them into the one with the largest volume so far.
-// `bridged_planes`: a component whose section vanished on up to this many planes (a plane
-// through a hole too wide for the gap closing), or shrank there to scraps under a tenth
-// of its last whole section (a plane through a shoe's or a sleeve's rim), continues in a
-// later region overlapping its last whole one instead of ending there (default 0: no
-// bridging).
+// `bridged_planes`: a component that does not go on into a plane (its sections there
+// vanished in a hole too wide for the gap closing, or are crumbs where the plane runs
+// along the rims of shells, off the section above) may continue in a region of a later
+// plane, up to this many planes on, that overlaps one of its earlier sections (default 0:
+// no bridging).
 Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes = 0);
 
 // True when point q is inside the closed polygon (even-odd rule).

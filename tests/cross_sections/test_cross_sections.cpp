@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <initializer_list>
+#include <utility>
 
 namespace bodyskel {
 namespace {
@@ -411,41 +413,46 @@ TEST(Sweep, DroppedRegionsBelongToNoComponent) {
       EXPECT_EQ(sweep.region_component[k][j], planes[k].regions[j].kept ? 0u : UINT32_MAX);
 }
 
-// A plane of one square region [lo, hi]^2 (a hand-built section: loop, metrics, region).
-PlaneSection square_plane(float lo, float hi) {
+// A plane of square regions [lo, hi]^2, one per pair (hand-built sections: loop, metrics,
+// region).
+PlaneSection squares_plane(std::initializer_list<std::pair<float, float>> squares) {
   PlaneSection plane;
-  Loop loop;
-  loop.points = {{lo, lo}, {hi, lo}, {hi, hi}, {lo, hi}};
-  loop.area = (hi - lo) * (hi - lo);
-  loop.perimeter = 4 * (hi - lo);
-  loop.circularity = static_cast<float>(kPi / 4);
-  loop.centroid = Vec2::Constant(0.5f * (lo + hi));
-  loop.lo = Vec2::Constant(lo), loop.hi = Vec2::Constant(hi);
-  Region region;
-  region.loops = {0};
-  region.area = loop.area;
-  region.centroid = loop.centroid;
-  region.lo = loop.lo, region.hi = loop.hi;
-  plane.loops.push_back(loop);
-  plane.regions.push_back(region);
+  for (const auto& [lo, hi] : squares) {
+    Loop loop;
+    loop.points = {{lo, lo}, {hi, lo}, {hi, hi}, {lo, hi}};
+    loop.area = (hi - lo) * (hi - lo);
+    loop.perimeter = 4 * (hi - lo);
+    loop.circularity = static_cast<float>(kPi / 4);
+    loop.centroid = Vec2::Constant(0.5f * (lo + hi));
+    loop.lo = Vec2::Constant(lo), loop.hi = Vec2::Constant(hi);
+    Region region;
+    region.loops = {static_cast<uint32_t>(plane.loops.size())};
+    region.area = loop.area;
+    region.centroid = loop.centroid;
+    region.lo = loop.lo, region.hi = loop.hi;
+    plane.loops.push_back(loop);
+    plane.regions.push_back(region);
+  }
   return plane;
 }
 
-TEST(Sweep, BridgesPastAPlaneThatLeavesOnlyAScrap) {
-  // A unit section on two planes, then a plane through a shell's rim that leaves a scrap
-  // in a corner (area 0.0025), then the section again, inside the first but off the scrap.
-  std::vector<PlaneSection> planes{square_plane(0, 1), square_plane(0, 1), square_plane(0.9f, 0.95f),
-                                   square_plane(0.2f, 0.8f)};
+TEST(Sweep, BridgesPastAPlaneThatLeavesOnlyCrumbs) {
+  // A unit section on two planes, then a plane along a shell's rim that leaves a crumb in
+  // a corner, then the section again, inside the first but off the crumb.
+  std::vector<PlaneSection> planes{squares_plane({{0, 1}}), squares_plane({{0, 1}}), squares_plane({{0.9f, 0.95f}}),
+                                   squares_plane({{0.2f, 0.8f}})};
   const Sweep bridged = sweep_components(planes, 0.1f, 1);
   EXPECT_EQ(bridged.components.size(), 1u);
   EXPECT_EQ(bridged.region_component[3][0], 0u);
-  // Without bridging the section after the scrap starts a component of its own.
+  // Without bridging the section after the crumb starts a component of its own.
   EXPECT_EQ(sweep_components(planes, 0.1f, 0).components.size(), 2u);
-  // After a whole section (0.16: not a tenth of the one before) the next one off it is
-  // another component, though it lies inside the section two planes down.
-  planes[2] = square_plane(0.6f, 1.0f);
-  planes[3] = square_plane(0.1f, 0.5f);
-  EXPECT_EQ(sweep_components(planes, 0.1f, 1).components.size(), 2u);
+  // A component that goes on into plane 3 (the crumb grows into the second square) is not
+  // linked from further down: the first square there is born on plane 3.
+  planes[3] = squares_plane({{0.2f, 0.6f}, {0.85f, 0.99f}});
+  const Sweep split = sweep_components(planes, 0.1f, 1);
+  ASSERT_EQ(split.components.size(), 2u);
+  EXPECT_EQ(split.components[1].birth_plane, 3u);
+  EXPECT_EQ(split.region_component[3], (std::vector<uint32_t>{1, 0}));
 }
 
 }  // namespace
