@@ -206,11 +206,48 @@ void write_body(const SyntheticBody& b, const std::string& dir, const std::strin
   write_atomically(dir + "/joints_gt.json", [&](std::ostream& os) { os << text; });
 }
 
-ArchiveResult write_archive(const ArchiveOptions& o) {
-  if (o.out_dir.empty()) throw OutputError(o.out_dir, "no output folder given");
+namespace {
+
+void check_archive_options(const ArchiveOptions& o) {
   if (o.count == 0) throw InputError("archive options", "count must be at least 1");
   if (!(o.artefact_probability >= 0.0f && o.artefact_probability <= 1.0f))
     throw InputError("archive options", "artefact_probability must be in [0, 1]");
+}
+
+std::string archive_body_name(const ArchiveOptions& o, uint32_t index) {
+  const size_t width = std::max<size_t>(4, std::to_string(o.count - 1).size());
+  const std::string digits = std::to_string(index);
+  return o.prefix + std::string(width - std::min(width, digits.size()), '0') + digits;
+}
+
+}  // namespace
+
+SyntheticBody generate_archive_body(const ArchiveOptions& o, uint32_t index) {
+  check_archive_options(o);
+  RandomBodyOptions body_options = o.body;
+  body_options.mesh_cell = estimated_cell(BodyParams{}, o.gen.target_triangles);
+  const uint64_t seed = sub_seed(o.seed, index);
+  Rng r(sub_seed(seed, 0x61726368));
+  GenOptions gen = o.gen;
+  gen.seed = sub_seed(seed, 0x61727466);
+  Artefacts& a = gen.artefacts;
+  for (bool* flag : {&a.noise, &a.holes, &a.specks, &a.duplicate_vertices, &a.uneven_density, &a.shells, &a.skirt})
+    *flag = *flag && r.chance(o.artefact_probability);
+  if (o.random_frame) {
+    gen.frame.up = r.chance(0.5f) ? SignedAxis{Axis::Y, 1} : SignedAxis{Axis::Z, 1};
+    gen.frame.yaw = r.uniform(0.0f, 360.0f);
+    gen.frame.units = std::array<Units, 3>{Units::M, Units::Cm, Units::Mm}[r.below(3)];
+    const float reach = 2.0f * units_per_metre(gen.frame.units);
+    gen.frame.offset = Vec3(r.uniform(-reach, reach), r.uniform(-reach, reach), r.uniform(-reach, reach));
+  }
+  SyntheticBody b = generate_body(random_body_params(seed, body_options), gen);
+  b.params["archive"] = {{"seed", o.seed}, {"index", index}, {"name", archive_body_name(o, index)}};
+  return b;
+}
+
+ArchiveResult write_archive(const ArchiveOptions& o) {
+  if (o.out_dir.empty()) throw OutputError(o.out_dir, "no output folder given");
+  check_archive_options(o);
   if (o.format != "ply" && o.format != "obj" && o.format != "stl" && o.format != "dae")
     throw OutputError(o.out_dir, "unknown mesh format '" + o.format + "' (use ply, obj, stl or dae)");
   std::error_code ec;
@@ -218,31 +255,9 @@ ArchiveResult write_archive(const ArchiveOptions& o) {
   if (ec) throw OutputError(o.out_dir, "cannot create the folder: " + ec.message());
 
   ArchiveResult result;
-  const size_t width = std::max<size_t>(4, std::to_string(o.count - 1).size());
-  for (uint32_t i = 0; i < o.count; ++i) {
-    std::string index = std::to_string(i);
-    result.names.push_back(o.prefix + std::string(width - index.size(), '0') + index);
-  }
-  RandomBodyOptions body_options = o.body;
-  body_options.mesh_cell = estimated_cell(BodyParams{}, o.gen.target_triangles);
+  for (uint32_t i = 0; i < o.count; ++i) result.names.push_back(archive_body_name(o, i));
   tbb::parallel_for(uint32_t(0), o.count, [&](uint32_t i) {
-    const uint64_t seed = sub_seed(o.seed, i);
-    Rng r(sub_seed(seed, 0x61726368));
-    GenOptions gen = o.gen;
-    gen.seed = sub_seed(seed, 0x61727466);
-    Artefacts& a = gen.artefacts;
-    for (bool* flag : {&a.noise, &a.holes, &a.specks, &a.duplicate_vertices, &a.uneven_density, &a.shells, &a.skirt})
-      *flag = *flag && r.chance(o.artefact_probability);
-    if (o.random_frame) {
-      gen.frame.up = r.chance(0.5f) ? SignedAxis{Axis::Y, 1} : SignedAxis{Axis::Z, 1};
-      gen.frame.yaw = r.uniform(0.0f, 360.0f);
-      gen.frame.units = std::array<Units, 3>{Units::M, Units::Cm, Units::Mm}[r.below(3)];
-      const float reach = 2.0f * units_per_metre(gen.frame.units);
-      gen.frame.offset = Vec3(r.uniform(-reach, reach), r.uniform(-reach, reach), r.uniform(-reach, reach));
-    }
-    SyntheticBody b = generate_body(random_body_params(seed, body_options), gen);
-    b.params["archive"] = {{"seed", o.seed}, {"index", i}, {"name", result.names[i]}};
-    write_body(b, o.out_dir + "/" + result.names[i], o.format);
+    write_body(generate_archive_body(o, i), o.out_dir + "/" + result.names[i], o.format);
   });
   result.manifest = o.out_dir + "/manifest.txt";
   write_atomically(result.manifest, [&](std::ostream& os) {

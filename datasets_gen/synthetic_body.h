@@ -109,4 +109,9 @@ struct ArchiveResult {
 // whatever the thread count, then the manifest. Throws InputError / OutputError.
 ArchiveResult write_archive(const ArchiveOptions& options);
 
+// Body `index` of the archive `options` describes, as write_archive generates it (before
+// writing: the mesh file's rounding of coordinates aside), without the others: to look
+// again at one body of a large archive. Throws InputError for bad options.
+SyntheticBody generate_archive_body(const ArchiveOptions& options, uint32_t index);
+
 }  // namespace bodyskel
