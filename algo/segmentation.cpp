@@ -390,11 +390,23 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     seg.armpit_z[side] = boundary->z_lo;
   }
 
+  // Where a lateral (T-pose) arm is: beyond its shoulder boundary, down to just below the
+  // arm's underside there (not the hips, which can reach as far out as the armpit).
+  auto lateral_arm = [&](float x, float z) -> std::optional<int> {
+    for (int side : {kLeft, kRight})
+      if (seg.arm_method[side] == ArmMethod::Lateral && z > seg.armpit_z[side] - opt.armpit_margin * stature &&
+          (side == kRight ? x > seg.shoulder_boundary_x[side] : x < seg.shoulder_boundary_x[side]))
+        return side;
+    return std::nullopt;
+  };
+
   // Part of every kept region. A component the sweep did not link to the legs is body when
   // it starts near the mirror plane, or where its region lies there (a head above a
   // shoulder level torn by holes and clothing seams: torso, even when the pieces of a torn
-  // shoulder it merged with started off to the side); off to the side it is something
-  // else (a prop, a loose shell) and gets no part.
+  // shoulder it merged with started off to the side), or where the lateral sweep found an
+  // arm (planes along a T-pose arm in clothing shells can lose the trunk's section, and
+  // the arm's regions are left unlinked); off to the side it is something else (a prop, a
+  // loose shell) and gets no part.
   const auto& comps = run.sweep.components;
   uint32_t body = kNone;  // the component the legs end up in
   if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
@@ -408,7 +420,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       const uint32_t owner = run.sweep.owner(c, k);
       if (body != kNone && run.sweep.owner(c, n - 1) != body &&
           std::abs(comps[owner].birth_centroid.x()) > kUnlinkedOffCentre * stature &&
-          std::abs(plane.regions[j].centroid.x()) > kUnlinkedOffCentre * stature)
+          std::abs(plane.regions[j].centroid.x()) > kUnlinkedOffCentre * stature &&
+          !lateral_arm(plane.regions[j].centroid.x(), plane.value))
         continue;
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
@@ -429,8 +442,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
                                  ? run.spacing.value(reading.legs_join_plane) - 0.5f * run.spacing.step
                                  : std::numeric_limits<float>::infinity();
   // Legs hidden in one region (proportions or hip height): split at the mirror plane.
-  // Lateral arms: the trunk beyond the shoulder boundary, down to just below the arm's
-  // underside there (not the hips, which can reach as far out as the armpit).
+  // Lateral arms: the trunk where the arm is.
   tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
     const Vec3& p = mesh.positions[v];
     uint8_t& label = seg.vertex_part[v];
@@ -438,11 +450,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     if (p.z() >= legs_split_z && (label == static_cast<uint8_t>(Part::LeftLeg) || label == static_cast<uint8_t>(Part::RightLeg)))
       label = static_cast<uint8_t>(leg_part(side_of(p.x())));
-    for (int side : {kLeft, kRight})
-      if (seg.arm_method[side] == ArmMethod::Lateral && p.z() > seg.armpit_z[side] - opt.armpit_margin * stature &&
-          (side == kRight ? p.x() > seg.shoulder_boundary_x[side] : p.x() < seg.shoulder_boundary_x[side]) &&
-          (label == static_cast<uint8_t>(Part::Torso)))
-        label = static_cast<uint8_t>(arm_part(side));
+    if (label == static_cast<uint8_t>(Part::Torso))
+      if (const std::optional<int> side = lateral_arm(p.x(), p.z())) label = static_cast<uint8_t>(arm_part(*side));
   });
 
   // End points.

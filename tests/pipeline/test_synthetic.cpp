@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "algo/inside_test.h"
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "datasets_gen/synthetic_body.h"
 #include "fixtures.h"
+#include "io/mesh_cleanup.h"
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
 
@@ -146,6 +148,39 @@ TEST(Synthetic, TPoseShouldersUnderClothesShells) {
   // measured 2026-12-13 within 2.2 % (seed 11's right shoulder, where the sweep's
   // boundary lies 2 % medial; the others within 1.1 %).
   expect_shoulders_under_shells(Pose::T, {11u, 8u}, 0.03f);
+}
+
+TEST(Synthetic, LimbEndsUnderClothingRimsKeepTheirPart) {
+  // Bodies of every-artefact sweep archives (30 bodies of 30k triangles each) where planes
+  // along the rims of clothing shells cut a limb's sections to crumbs: the vertical sweep
+  // lost the hand below a sleeve's rim (archives 72 and 73), and in a cartoon T-pose the
+  // horizontal planes along both arms lost the trunk's sections, leaving the right arm's
+  // regions unlinked and its hand with no part (archive 83). Wrists were 17.4, 11.6 and
+  // 12.0 % of stature off; measured 2026-12-13 after the fixes: 0.6-2.5 %.
+  struct Case {
+    uint64_t archive_seed;
+    uint32_t index;
+    std::optional<Pose> pose;
+    bool cartoon;
+    Joint wrist;
+  };
+  for (const Case& c : {Case{72, 20, std::nullopt, false, Joint::RightWrist},
+                        Case{73, 22, std::nullopt, false, Joint::LeftWrist},
+                        Case{83, 27, Pose::T, true, Joint::RightWrist}}) {
+    ArchiveOptions archive;
+    archive.count = 30;
+    archive.seed = c.archive_seed;
+    archive.body.pose = c.pose;
+    archive.body.cartoon = c.cartoon;
+    archive.gen.target_triangles = 30000;
+    archive.gen.artefacts = Artefacts::all();
+    archive.random_frame = true;
+    SyntheticBody body = generate_archive_body(archive, c.index);
+    weld_and_clean(body.mesh, LoadOptions{});  // its duplicated vertices, as the loader does
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_LT((r.joints[c.wrist] - body.joints[c.wrist]).norm(), 0.03f * r.frame.stature)
+        << "archive " << c.archive_seed << " body " << c.index;
+  }
 }
 
 TEST(Synthetic, HangingArmShouldersUnderClothesShells) {
