@@ -112,15 +112,24 @@ std::vector<float> smoothed_size(const PartSkeleton& p) {
 
 // The narrowest isoline (paper 3.3.1 (3)) whose arc length from the end point lies in
 // [lo, hi], counted only past the last isoline that still falls into several pieces near
-// the end point (fingers), so a single finger ring never reads as the wrist.
+// the end point (fingers), so a single finger ring never reads as the wrist. Narrowest
+// relative to the widest isoline between it and the end point: the wrist is a neck after
+// the palm. The plain minimum found the window's first isoline wherever the isolines grow
+// from the finger tips through the window's start (CesiumMan's hands: wrists 6.0-6.4 % of
+// stature off, at the palm); where they grow all along (a hand no wider than its
+// forearm) the two agree.
 size_t narrowest(const Chain& chain, float lo, float hi) {
   const std::vector<float> size = smoothed_size(*chain.part);
   size_t first = 0;
   for (size_t i = 0; i < chain.size() && chain.arc[i] <= hi; ++i)
     if (chain.part->nodes[i].pieces > 1) first = i + 1;
   size_t best = SIZE_MAX;
-  for (size_t i = first; i < chain.size(); ++i)
-    if (chain.arc[i] >= lo && chain.arc[i] <= hi && (best == SIZE_MAX || size[i] < size[best])) best = i;
+  float widest = 0, best_ratio = 0;
+  for (size_t i = first; i < chain.size() && chain.arc[i] <= hi; ++i) {
+    widest = std::max(widest, size[i]);
+    const float ratio = widest > 0 ? size[i] / widest : 1.0f;
+    if (chain.arc[i] >= lo && (best == SIZE_MAX || ratio < best_ratio)) best = i, best_ratio = ratio;
+  }
   if (best == SIZE_MAX) {  // window empty: its middle
     best = 0;
     for (size_t i = 1; i < chain.size(); ++i)

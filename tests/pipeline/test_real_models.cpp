@@ -77,6 +77,17 @@ TEST_F(RealModels, AccuracyMeetsTheTargets) {
   }
 }
 
+TEST_F(RealModels, WristsAtTheNeckPastThePalm) {
+  // The wrist is the narrowest isoline relative to the widest between it and the finger
+  // tips. The plain narrowest put CesiumMan's at its palm, where the isolines still grow
+  // from the finger tips (6.0 / 6.4 % of stature off, its elbows 5.0 / 4.6 % with them).
+  // Measured 2026-12-13: every wrist of the seven within 2.5 %.
+  const nlohmann::json scored = score_set(root_->string());
+  for (const auto& row : scored["rows"])
+    for (const char* wrist : {"left_wrist", "right_wrist"})
+      EXPECT_LE(row["per_joint"][wrist].get<double>(), 3.0) << row["model"] << " " << wrist;
+}
+
 TEST_F(RealModels, EveryPartHoldsItsEndPointAndLeftIsAnatomicalLeft) {
   for (const auto& [name, r] : *results_) {
     const Segmentation& s = r.segmentation;
