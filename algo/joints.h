@@ -9,10 +9,10 @@
 //    T-pose: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
 //    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
 //    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
-//  - from the cross-section profile (3.3.1 (3)): the wrist at the narrowest geodesic
-//    isoline past the fingers, the neck at the thinnest horizontal torso section above the
-//    armpits; the ankle on the fitted shank axis at ankle_height (the thinnest shank
-//    section lies well above the ankle joint);
+//  - from the cross-section profile (3.3.1 (3)): the wrist at the geodesic isoline past
+//    the fingers that is narrowest relative to the palm before it, the neck at the
+//    thinnest horizontal torso section above the armpits; the ankle on the fitted shank
+//    axis at ankle_height (the thinnest shank section lies well above the ankle joint);
 //  - elbow and knee from proportions (eq. 6, published segment ratios), taken on the
 //    chain, which follows a bent limb (3.3.1 (4));
 //  - refinement (3.3.2): a joint outside the body moves to its chain's nearest point
