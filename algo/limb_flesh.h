@@ -41,15 +41,16 @@ struct LimbFleshOptions {
   float tolerance = 1.3f;
   float radius_from = 0.1f;
   float radius_to = 0.4f;
-  // ... measured in this many equal angular sectors around the bone, each its own median
-  // (a sector without limb surface takes the whole limb's): the top of a thigh reaches
-  // farther on the hip's side than between the legs, an upper arm's root farther over the
-  // deltoid than into the armpit, and one radius all round gave the hip's side to the
-  // torso and the inner thigh's top to the leg. Default 8; measured 2026-12-13 against
-  // the generator's labels (18 bodies per set, seeds 100-105, three poses, the pipeline's
-  // labels): one radius / 8 sectors: clean 97.5 / 97.7 %, every artefact at once 95.1 /
-  // 96.9 %, uneven density 95.4 / 97.3 %, holes 96.8 / 97.3 %, shells 97.1 / 97.5 % (4, 12,
-  // 16 sectors within 0.3 % of 8).
+  // ... measured in this many sectors around the bone (equal steps of the diamond angle:
+  // exact quadrants or octants for 4 or 8), each its own median (a sector without limb
+  // surface takes the whole limb's): the top of a thigh reaches farther on the hip's side
+  // than between the legs, an upper arm's root farther over the deltoid than into the
+  // armpit, and one radius all round gave the hip's side to the torso and the inner
+  // thigh's top to the leg. Default 8; measured 2026-12-13 against the generator's labels
+  // (18 bodies per set, seeds 100-105, three poses, the pipeline's labels): one radius /
+  // 8 sectors: clean 97.5 / 97.7 %, every artefact at once 95.1 / 96.9 %, uneven density
+  // 95.4 / 97.3 %, holes 96.8 / 97.3 %, shells 97.1 / 97.5 % (4, 12 and 16 sectors of equal
+  // angle came within 0.3 % of 8).
   uint32_t sectors = 8;
   // The axis: a line through the limb's axis nodes (CurveSkeleton) that project onto
   // [axis_from, axis_to] of the bone and whose isolines are round (radius_spread below
