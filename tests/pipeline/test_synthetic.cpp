@@ -68,6 +68,19 @@ ArchiveOptions mixed_set() {
   return archive;
 }
 
+// Every artefact on every body: `count` bodies of 30k triangles, any frame.
+ArchiveOptions every_artefact_archive(uint64_t seed, uint32_t count) {
+  ArchiveOptions archive;
+  archive.count = count;
+  archive.seed = seed;
+  archive.random_frame = true;
+  archive.gen.target_triangles = 30000;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 1.0f;
+  archive.format = "obj";
+  return archive;
+}
+
 TEST(Synthetic, MixedSetAccuracy) {
   const nlohmann::json summary = score_archive(mixed_set());
   EXPECT_EQ(summary["scored"], 30) << summary.dump();
@@ -167,14 +180,9 @@ TEST(Synthetic, LimbEndsUnderClothingRimsKeepTheirPart) {
   for (const Case& c : {Case{72, 20, std::nullopt, false, Joint::RightWrist},
                         Case{73, 22, std::nullopt, false, Joint::LeftWrist},
                         Case{83, 27, Pose::T, true, Joint::RightWrist}}) {
-    ArchiveOptions archive;
-    archive.count = 30;
-    archive.seed = c.archive_seed;
+    ArchiveOptions archive = every_artefact_archive(c.archive_seed, 30);
     archive.body.pose = c.pose;
     archive.body.cartoon = c.cartoon;
-    archive.gen.target_triangles = 30000;
-    archive.gen.artefacts = Artefacts::all();
-    archive.random_frame = true;
     SyntheticBody body = generate_archive_body(archive, c.index);
     weld_and_clean(body.mesh, LoadOptions{});  // its duplicated vertices, as the loader does
     const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
@@ -224,20 +232,12 @@ TEST(Synthetic, FootLiftedOffTheFloorIsStillALeg) {
 // the floor's section), in a skirt whose area below mid-height outweighed the arms above:
 // it was read upside down (19.8 % error) until the legs above the floor were counted. The
 // bodies of an archive do not depend on its count: the first 25, 18, 4, 9 and 10 hold
-// them. Measured 2026-12-13 on 30 bodies each: all scored, mean core 1.15 % (seed 6),
-// 1.11 % (10), 1.13 % (14), 1.13 % (15); worst 2.08 % (1.28-1.36 % and 2.48 % before the
-// clothing shells were bridged).
+// them. Measured 2026-12-13 (05:55 UTC, OpenCL CLI) on 30 bodies each: all scored, mean
+// core 1.14 % (seed 6), 1.10 % (10), 1.11 % (14), 1.13 % (15); worst 2.08 % (1.28-1.36 %
+// and 2.48 % before the clothing shells were bridged).
 TEST(Synthetic, EveryArtefactOnEveryBody) {
   for (const auto& [seed, count] : {std::pair<uint64_t, uint32_t>{6, 25}, {10, 18}, {14, 4}, {15, 9}, {33, 10}}) {
-    ArchiveOptions archive;
-    archive.count = count;
-    archive.seed = seed;
-    archive.random_frame = true;
-    archive.gen.target_triangles = 30000;
-    archive.gen.artefacts = Artefacts::all();
-    archive.artefact_probability = 1.0f;
-    archive.format = "obj";
-    const nlohmann::json summary = score_archive(archive);
+    const nlohmann::json summary = score_archive(every_artefact_archive(seed, count));
     EXPECT_EQ(summary["scored"], count) << "seed " << seed << ": " << summary.dump();
     EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << "seed " << seed << ": " << summary.dump();
     EXPECT_LE(summary["worst_core"].get<double>(), 3.5) << "seed " << seed << ": " << summary.dump();
