@@ -61,7 +61,7 @@ struct SectorFrame {
   uint32_t sectors = 1;
 
   SectorFrame() = default;
-  SectorFrame(const Bone& b, uint32_t count) : bone(b), sectors(std::max<uint32_t>(count, 1)) {
+  SectorFrame(const Bone& b, uint32_t count) : bone(b), sectors(count) {  // count >= 1
     const Vec3 axis = (b.b - b.a).normalized();
     if (!axis.allFinite()) return;
     // Canonical x across the bone, or y for a bone that runs along x (a T-pose arm).
@@ -90,15 +90,15 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle. The
   // upper bone on the limb's axis; the narrow joint ends the next bone.
+  const uint32_t sectors = std::max<uint32_t>(opt.sectors, 1);
   std::array<SectorFrame, kPartCount> upper;
   std::array<Vec3, kPartCount> narrow;
   for (int q = 1; q < kPartCount; ++q) {
     const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
     upper[q] = SectorFrame(flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt),
-                           opt.sectors);
+                           sectors);
     narrow[q] = joints[chain[2]];
   }
-  const uint32_t sectors = upper[1].sectors;
   // Each limb's surface near the root half of its bone: a third of each of its triangles'
   // area (all three corners on the limb) at each corner's distance from the bone, by
   // sector, all limbs in one parallel pass. A limb's relabelling below changes only its
