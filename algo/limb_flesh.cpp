@@ -83,28 +83,36 @@ struct SectorFrame {
   }
 };
 
-}  // namespace
-
-void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
-                       std::vector<uint8_t>& labels, const LimbFleshOptions& opt) {
-  constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
-  // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle. The
-  // upper bone on the limb's axis; the narrow joint ends the next bone.
-  const uint32_t sectors = std::max<uint32_t>(opt.sectors, 1);
+// The five parts' upper bones (in their sector frames) and the joints that end the next
+// bone; slot 0, the torso, is unused.
+struct Limbs {
   std::array<SectorFrame, kPartCount> upper;
   std::array<Vec3, kPartCount> narrow;
-  for (int q = 1; q < kPartCount; ++q) {
-    const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
-    upper[q] = SectorFrame(flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt),
-                           sectors);
-    narrow[q] = joints[chain[2]];
-  }
-  // Each limb's surface near the root half of its bone: a third of each of its triangles'
-  // area (all three corners on the limb) at each corner's distance from the bone, by
-  // sector, all limbs in one parallel pass. A limb's relabelling below changes only its
-  // own and torso labels, so every radius can come from the labels as given.
+  uint32_t sectors = 1;
+};
+
+// Where along the upper bone a radius is measured, and its factor over the median.
+struct Window {
+  float from, to, tolerance;
+};
+
+// The capsules' radii, radius[q * sectors + k]; least and most over each limb's sectors.
+struct Radii {
+  std::vector<float> radius;
+  std::array<bool, kPartCount> measured{};
+  std::array<float, kPartCount> least{}, most{};
+};
+
+// Each limb's surface in the window: a third of each of its triangles' area (all three
+// corners on the limb) at each corner's distance from the bone, by sector, all limbs in
+// one parallel pass. A limb without surface there (or with a degenerate bone) has no
+// median and is not measured: its labels stay.
+Radii measure(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& labels, const Window& window) {
+  constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
+  const uint32_t sectors = limbs.sectors;
   std::array<float, kPartCount> bin_width{};
-  for (int q = 1; q < kPartCount; ++q) bin_width[q] = (upper[q].bone.b - upper[q].bone.a).norm() / static_cast<float>(kBins);
+  for (int q = 1; q < kPartCount; ++q)
+    bin_width[q] = (limbs.upper[q].bone.b - limbs.upper[q].bone.a).norm() / static_cast<float>(kBins);
   // Histograms [part][sector], flattened.
   using Histograms = std::vector<Histogram>;
   tbb::enumerable_thread_specific<Histograms> local([&] { return Histograms(kPartCount * sectors, Histogram{}); });
@@ -115,19 +123,17 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
       const uint8_t q = labels[f[0]];
       if (q == torso || q >= kPartCount || labels[f[1]] != q || labels[f[2]] != q || !(bin_width[q] > 0)) continue;
       const double third = mesh.triangle_area(t) / 3.0;
+      const SectorFrame& frame = limbs.upper[q];
       for (uint32_t v : f) {
         const Vec3& p = mesh.positions[v];
-        const SegmentPoint s = nearest_on_segment(p, upper[q].bone.a, upper[q].bone.b);
-        if (s.t >= opt.radius_from && s.t <= opt.radius_to)
-          mine[q * sectors + upper[q].sector(p, s)][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
+        const SegmentPoint s = nearest_on_segment(p, frame.bone.a, frame.bone.b);
+        if (s.t >= window.from && s.t <= window.to)
+          mine[q * sectors + frame.sector(p, s)][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
       }
     }
   });
-  // radius[q * sectors + k]. A limb without surface along the bone (or with a degenerate
-  // bone) has no median: its cut stays.
-  std::vector<float> radius(kPartCount * sectors, 0.0f);
-  std::array<bool, kPartCount> measured{};
-  std::array<float, kPartCount> least{}, most{};  // over the limb's sectors
+  Radii out;
+  out.radius.assign(kPartCount * sectors, 0.0f);
   for (int q = 1; q < kPartCount; ++q) {
     Histograms sum(sectors, Histogram{});
     Histogram whole{};
@@ -138,34 +144,67 @@ void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const Cur
           whole[i] += h[q * sectors + k][i];
         }
     const float limb = weighted_median(whole, bin_width[q]);
-    measured[q] = limb > 0;
-    least[q] = std::numeric_limits<float>::infinity(), most[q] = 0;
+    out.measured[q] = limb > 0;
+    out.least[q] = std::numeric_limits<float>::infinity(), out.most[q] = 0;
     for (uint32_t k = 0; k < sectors; ++k) {
       const float own = weighted_median(sum[k], bin_width[q]);
-      radius[q * sectors + k] = opt.tolerance * (own > 0 ? own : limb);
-      least[q] = std::min(least[q], radius[q * sectors + k]), most[q] = std::max(most[q], radius[q * sectors + k]);
+      const float r = window.tolerance * (own > 0 ? own : limb);
+      out.radius[q * sectors + k] = r;
+      out.least[q] = std::min(out.least[q], r), out.most[q] = std::max(out.most[q], r);
     }
   }
-  // The limbs one after another, per vertex: each reads and writes only its own label, so
-  // one pass over the vertices does what a pass per limb would.
+  return out;
+}
+
+// The capsule rule of the header, per vertex, limbs one after another: each reads and
+// writes only its own and torso labels, so one pass over the vertices does what a pass per
+// limb would.
+void relabel(const Mesh& mesh, const Limbs& limbs, const Radii& radii, std::vector<uint8_t>& labels) {
+  constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
     uint8_t label = labels[v];
     const Vec3& p = mesh.positions[v];
     for (int q = 1; q < kPartCount; ++q) {
-      if (!measured[q] || (label != torso && label != q)) continue;
-      const SegmentPoint s = nearest_on_segment(p, upper[q].bone.a, upper[q].bone.b);
+      if (!radii.measured[q] || (label != torso && label != q)) continue;
+      const SectorFrame& frame = limbs.upper[q];
+      const SegmentPoint s = nearest_on_segment(p, frame.bone.a, frame.bone.b);
       // The sector only where it decides: between the smallest and the largest radius.
-      if ((label == torso && s.distance >= most[q]) || (label == q && s.distance <= least[q])) continue;
-      const float r = radius[q * sectors + upper[q].sector(p, s)];
+      if ((label == torso && s.distance >= radii.most[q]) || (label == q && s.distance <= radii.least[q])) continue;
+      const float r = radii.radius[q * limbs.sectors + frame.sector(p, s)];
       if (label == torso && s.distance < r) {
         label = static_cast<uint8_t>(q);
       } else if (label == q && s.distance > r && s.t < 0.5f &&
-                 s.distance < nearest_on_segment(p, upper[q].bone.b, narrow[q]).distance) {
+                 s.distance < nearest_on_segment(p, frame.bone.b, limbs.narrow[q]).distance) {
         label = torso;
       }
     }
     labels[v] = label;
   });
+}
+
+}  // namespace
+
+void follow_limb_flesh(const Mesh& mesh, const JointPositions& joints, const CurveSkeleton& skeleton,
+                       std::vector<uint8_t>& labels, const LimbFleshOptions& opt) {
+  // Root, middle and narrow joint of each limb: shoulder elbow wrist, hip knee ankle. The
+  // upper bone on the limb's axis; the narrow joint ends the next bone.
+  Limbs limbs;
+  limbs.sectors = std::max<uint32_t>(opt.sectors, 1);
+  for (int q = 1; q < kPartCount; ++q) {
+    const std::span<const Joint> chain = limb_chain(static_cast<Part>(q));
+    limbs.upper[q] = SectorFrame(
+        flesh_axis(skeleton[static_cast<Part>(q)], {joints[chain[0]], joints[chain[1]]}, opt), limbs.sectors);
+    limbs.narrow[q] = joints[chain[2]];
+  }
+  const Radii first = measure(mesh, limbs, labels, {opt.radius_from, opt.radius_to, opt.tolerance});
+  if (!(opt.root_tolerance > 0)) {
+    relabel(mesh, limbs, first, labels);
+    return;
+  }
+  // The second pass measures on the first pass's labels and relabels the labels as given.
+  std::vector<uint8_t> taken = labels;
+  relabel(mesh, limbs, first, taken);
+  relabel(mesh, limbs, measure(mesh, limbs, taken, {opt.root_from, opt.radius_to, opt.root_tolerance}), labels);
 }
 
 }  // namespace bodyskel

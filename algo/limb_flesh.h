@@ -52,6 +52,23 @@ struct LimbFleshOptions {
   // 95.4 / 97.3 %, holes 96.8 / 97.3 %, shells 97.1 / 97.5 % (4, 12 and 16 sectors of equal
   // angle came within 0.3 % of 8).
   uint32_t sectors = 8;
+  // A second pass measures the radii again, from the first pass's labels over
+  // [root_from, radius_to] with this tolerance, and labels from the labels as given. The
+  // planar cuts leave the root's flesh (the top of a thigh over the hip, of an upper arm
+  // over the shoulder) on the torso, so the first radii come from below it, where a
+  // tapering limb is thinner; the first capsule takes the root in, and the second measures
+  // it. The lower tolerance: the second window holds the root's thick flesh. A
+  // root_tolerance of 0 labels from the first pass alone. Defaults 0 and 1.25; measured
+  // 2026-12-13 against the generator's labels (the pipeline's, 30k triangles, three poses)
+  // as one pass -> two, means over 12 / 18 / 30 bodies (seeds 3-11, 100-105, 200-209):
+  // clean 98.0 / 97.7 / 98.4 -> 98.4 / 97.9 / 98.5 %, every artefact at once 97.0 / 96.9 /
+  // 97.6 -> 97.5 / 97.1 / 97.7 %, uneven density 97.6 / 97.3 / 98.2 -> 98.2 / 97.3 /
+  // 98.4 %, shells, holes and noise +0.1 to +0.3 (every one of the 24 means up; a few
+  // bodies down, the most an A-pose whose generator gives its lateral hip to the torso,
+  // 95.1 -> 93.6 %). 1.2 and 1.3 were lower than 1.25 on most sets. The second pass
+  // doubles the cost: 10-11 -> 20-24 ms at 1M triangles (of ~400 ms end to end).
+  float root_from = 0.0f;
+  float root_tolerance = 1.25f;
   // The axis: a line through the limb's axis nodes (CurveSkeleton) that project onto
   // [axis_from, axis_to] of the bone and whose isolines are round (radius_spread below
   // max_spread of radius_mean: a hole or a clothing seam makes an isoline ragged and its
@@ -66,8 +83,9 @@ struct LimbFleshOptions {
 };
 
 // `labels` (one Part or kNoPart per vertex of `canonical`) is updated in place. `joints`
-// and `skeleton` are in the same (canonical) frame. Two TBB-parallel passes, one over the
-// triangles (the radii), one over the vertices (the labels, limbs in order per vertex).
+// and `skeleton` are in the same (canonical) frame. Each of the two passes is two TBB-
+// parallel loops, one over the triangles (the radii), one over the vertices (the labels,
+// limbs in order per vertex).
 void follow_limb_flesh(const Mesh& canonical, const JointPositions& joints, const CurveSkeleton& skeleton,
                        std::vector<uint8_t>& labels, const LimbFleshOptions& options = {});
 

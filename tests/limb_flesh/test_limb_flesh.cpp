@@ -93,12 +93,13 @@ TEST(LimbFlesh, MovesTheBoundaryToTheCapsule) {
 }
 
 TEST(LimbFlesh, RadiusFollowsTheLimbAndTheTolerance) {
-  // A probe 0.12 from the bone: inside 1.3 x 0.1, outside 1.1 x 0.1.
+  // A probe 0.12 from the bone: inside 1.3 x 0.1, outside 1.1 x 0.1 (a straight tube: both
+  // passes measure 0.1).
   for (float tolerance : {1.3f, 1.1f}) {
     Arm a = tube_arm();
     const uint32_t probe = a.add(Vec3(0.2f, 0, 0.12f), kTorso);
     LimbFleshOptions opt;
-    opt.tolerance = tolerance;
+    opt.tolerance = opt.root_tolerance = tolerance;
     follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels, opt);
     EXPECT_EQ(a.labels[probe], tolerance > 1.2f ? kArm : kTorso) << tolerance;
   }
@@ -107,11 +108,11 @@ TEST(LimbFlesh, RadiusFollowsTheLimbAndTheTolerance) {
 TEST(LimbFlesh, RadiusIsMeasuredPerSectorAroundTheBone) {
   // The tube flattened to an ellipse, 0.1 across y and 0.15 across z: one radius all round
   // (the median, ~0.125, capsule ~0.16) would take the probe at 0.14 along y and leave the
-  // one at 0.18 along z; per sector they are 0.13 along y and 0.195 along z.
+  // one at 0.175 along z; per sector the capsule is ~0.13 along y and ~0.18 along z.
   Arm a = tube_arm();
   for (uint32_t v = 0; v < 39 * 16; ++v) a.mesh.positions[v].z() *= 1.5f;
   const uint32_t beside = a.add(Vec3(0.3f, 0.14f, 0), kTorso);
-  const uint32_t above = a.add(Vec3(0.3f, 0, 0.18f), kTorso);
+  const uint32_t above = a.add(Vec3(0.3f, 0, 0.175f), kTorso);
   follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
   EXPECT_EQ(a.labels[beside], kTorso);
   EXPECT_EQ(a.labels[above], kArm);
@@ -122,6 +123,34 @@ TEST(LimbFlesh, RadiusIsMeasuredPerSectorAroundTheBone) {
   follow_limb_flesh(b.mesh, b.joints, b.skeleton, b.labels, one);
   EXPECT_EQ(b.labels[beside], kArm);
   EXPECT_EQ(b.labels[above], kTorso);
+}
+
+TEST(LimbFlesh, SecondPassMeasuresTheRootTheCutLeftToTheTorso) {
+  // The tube's first 0.3 of the bone thickened to 0.125 and cut to the torso, as a plane
+  // at the crotch cuts the top of a thigh. The first pass measures the arm's 0.1 below
+  // (capsule 0.13) and takes the thick root in; the second measures the window again,
+  // where the root now holds most of the area (capsule ~0.156). Probes over the root: one
+  // at 0.14, inside the second capsule only, one at 0.17, outside both.
+  Arm a = tube_arm();
+  for (uint32_t v = 0; v < 39 * 16; ++v) {
+    Vec3& p = a.mesh.positions[v];
+    if (p.x() < 0.28f) {
+      p.y() *= 1.25f, p.z() *= 1.25f;
+      a.labels[v] = kTorso;
+    }
+  }
+  const uint32_t inside = a.add(Vec3(0.1f, 0.14f, 0), kTorso);
+  const uint32_t outside = a.add(Vec3(0.1f, 0, 0.17f), kTorso);
+  Arm one = a;
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(a.labels[v], kArm) << v;
+  EXPECT_EQ(a.labels[inside], kArm);
+  EXPECT_EQ(a.labels[outside], kTorso);
+  LimbFleshOptions first_only;
+  first_only.root_tolerance = 0;
+  follow_limb_flesh(one.mesh, one.joints, one.skeleton, one.labels, first_only);
+  for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(one.labels[v], kArm) << v;
+  EXPECT_EQ(one.labels[inside], kTorso);
 }
 
 TEST(LimbFlesh, CapsuleFollowsTheAxisNodesNotTheJoints) {

@@ -280,8 +280,8 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     // The segmentation issue asks for 97 %. The generator gives the deltoid to the arm and
     // the buttocks to the leg (flesh of the nearest primitive); the paper's planar cuts
     // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to
-    // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.2-98.8 %,
-    // on 30 more (seeds 100-109, three poses) 96.2-99.0 %, mean 97.9 % (the lowest: A-poses
+    // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.9-98.7 %,
+    // on 30 more (seeds 100-109, three poses) 95.9-99.1 %, mean 98.1 % (the lowest: A-poses
     // with arms raised past 50 degrees, whose shoulders sit 2-4 % of stature lateral).
     EXPECT_GE(fraction, 0.97) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
@@ -291,9 +291,9 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
 
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderEachArtefact) {
   // One artefact at a time, 97 % on average over the six bodies. Measured 2026-12-13: means
-  // noise 97.7, holes 97.6, specks 97.9, uneven density 97.2, clothes shells 97.5, skirt
-  // 97.9 %; the lowest body 92.9 % (a densely meshed ball over one hip, where the
-  // generator's leg and our capsule disagree by a band: by area that body agrees 98.1 %).
+  // noise 98.1, holes 98.1, specks 98.3, uneven density 97.9, clothes shells 97.8, skirt
+  // 98.3 %; the lowest body 95.6 % (a densely meshed ball over one hip, where the
+  // generator's leg and our capsule disagree by a band).
   using Flag = bool Artefacts::*;
   for (Flag flag : {&Artefacts::noise, &Artefacts::holes, &Artefacts::specks, &Artefacts::uneven_density,
                     &Artefacts::shells, &Artefacts::skirt}) {
@@ -305,7 +305,7 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderEachArtefact) {
     for_each_pose_body(
         [&](Pose, uint64_t, const SyntheticBody& body, const ExtractResult& r) {
           const double fraction = label_agreement(body, r);
-          EXPECT_GE(fraction, 0.92);
+          EXPECT_GE(fraction, 0.95);
           sum += fraction;
           ++bodies;
         },
@@ -316,12 +316,12 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderEachArtefact) {
 
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
-  // these bodies skip the loader). Measured 2026-12-13: on these six 93.4-98.3 % (mean
-  // 96.7 %); over 12 bodies (seeds 3, 5, 8, 11) mean 97.0 %, the lowest 92.2 %. What is
+  // these bodies skip the loader). Measured 2026-12-13: on these six 96.3-98.3 % (mean
+  // 97.4 %); over 12 bodies (seeds 3, 5, 8, 11) mean 97.5 %, the lowest 94.6 %. What is
   // left follows joint conventions (our hips, as high over the crotch as MakeHuman's rigs
   // put them, sit 1.1-1.3 % of stature below the generator's) and dense patches over a
   // hip, which multiply a band of disagreement by their vertex count (by area the lowest
-  // body agrees 97.3 %).
+  // body of the 12 agrees 97.9 %).
   Artefacts artefacts = Artefacts::all();
   artefacts.duplicate_vertices = false;
   double sum = 0;
@@ -329,12 +329,12 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   for_each_pose_body(
       [&](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
         const double fraction = label_agreement(body, r);
-        EXPECT_GE(fraction, 0.92) << "pose " << static_cast<int>(pose) << " seed " << seed;
+        EXPECT_GE(fraction, 0.95) << "pose " << static_cast<int>(pose) << " seed " << seed;
         sum += fraction;
         ++bodies;
       },
       artefacts);
-  EXPECT_GE(sum / bodies, 0.96);
+  EXPECT_GE(sum / bodies, 0.97);
 }
 
 TEST(Synthetic, HipsAboveAHoleAtTheCrotch) {
