@@ -1,40 +1,79 @@
 #include "algo/specks.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <cmath>
 
 namespace bodyskel {
 
-BodyPieces drop_specks(const Mesh& mesh, float relative_size) {
+namespace {
+
+// Per piece: whether its vertices lie in a plane, within flat_ratio (SpeckOptions).
+std::vector<uint8_t> flat_pieces(const Mesh& mesh, const Components& comps, float flat_ratio) {
+  std::vector<Eigen::Vector3d> sum(comps.count, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Matrix3d> outer(comps.count, Eigen::Matrix3d::Zero());
+  std::vector<double> count(comps.count, 0.0);
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+    const uint32_t c = comps.vertex_component[v];
+    const Eigen::Vector3d p = mesh.positions[v].cast<double>();
+    sum[c] += p;
+    outer[c] += p * p.transpose();
+    count[c] += 1.0;
+  }
+  std::vector<uint8_t> flat(comps.count, 0);
+  for (uint32_t c = 0; c < comps.count; ++c) {
+    if (count[c] < 3) continue;  // a point or an edge: a speck by size if anything
+    const Eigen::Vector3d mean = sum[c] / count[c];
+    const Eigen::Matrix3d cov = outer[c] / count[c] - mean * mean.transpose();
+    const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly)
+                                       .eigenvalues()
+                                       .cwiseMax(0.0)
+                                       .cwiseSqrt();  // ascending
+    flat[c] = spread[2] > 0 && spread[0] < static_cast<double>(flat_ratio) * spread[2];
+  }
+  return flat;
+}
+
+}  // namespace
+
+BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& opt) {
   const Components comps = connected_components(mesh);
-  std::vector<Aabb> box(comps.count);
-  for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
   BodyPieces out;
   if (comps.count == 0) return out;
-  uint32_t largest = 0;
-  for (uint32_t c = 1; c < comps.count; ++c)
-    if (box[c].diagonal() > box[largest].diagonal()) largest = c;
-  const float piece_size = relative_size * box[largest].diagonal();
+  std::vector<Aabb> box(comps.count);
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
+  std::vector<uint8_t> sheet = flat_pieces(mesh, comps, opt.flat_ratio);
+  if (std::all_of(sheet.begin(), sheet.end(), [](uint8_t s) { return s != 0; })) std::fill(sheet.begin(), sheet.end(), 0);
+  uint32_t largest = UINT32_MAX;
+  for (uint32_t c = 0; c < comps.count; ++c)
+    if (!sheet[c] && (largest == UINT32_MAX || box[c].diagonal() > box[largest].diagonal())) largest = c;
+  const float piece_size = opt.relative_size * box[largest].diagonal();
   Aabb body = box[largest];
   std::vector<uint8_t> in_body(comps.count, 0);
   in_body[largest] = 1;
   for (bool grew = true; grew;) {
     grew = false;
     for (uint32_t c = 0; c < comps.count; ++c)
-      if (!in_body[c] && box[c].diagonal() >= piece_size && body.overlaps(box[c])) {
+      if (!in_body[c] && !sheet[c] && box[c].diagonal() >= piece_size && body.overlaps(box[c])) {
         body.extend(box[c].lo), body.extend(box[c].hi);
         in_body[c] = grew = true;
       }
   }
   std::vector<uint8_t> keep(comps.count);
-  for (uint32_t c = 0; c < comps.count; ++c) keep[c] = box[c].diagonal() >= relative_size * body.diagonal();
+  for (uint32_t c = 0; c < comps.count; ++c)
+    keep[c] = !sheet[c] && box[c].diagonal() >= opt.relative_size * body.diagonal();
 
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
   if (out.dropped_pieces == 0) return out;
+  out.dropped_sheets = static_cast<uint32_t>(std::count(sheet.begin(), sheet.end(), 1));
   out.mesh.meta = mesh.meta;
   std::vector<uint32_t> index(mesh.vertex_count(), UINT32_MAX);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (!keep[comps.vertex_component[v]]) {
+    const uint32_t c = comps.vertex_component[v];
+    if (!keep[c]) {
       ++out.dropped_vertices;
+      out.dropped_sheet_vertices += sheet[c];
       continue;
     }
     index[v] = static_cast<uint32_t>(out.input_vertex.size());

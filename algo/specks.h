@@ -1,6 +1,8 @@
-// Specks: small connected pieces floating around a body (scan debris). They are taken
-// out before orientation and segmentation, since a speck below the feet or above the
-// head would change the stature, and one near the floor would pass for a foot.
+// Specks and sheets: connected pieces that are not the body. They are taken out before
+// orientation and segmentation, since a speck below the feet or above the head would
+// change the stature, and one near the floor would pass for a foot; a flat sheet (the
+// floor or a wall a scan kept, a backdrop, a card of hair) can be larger than the body
+// and would be taken for it, or tilt the up axis.
 #pragma once
 
 #include "core/mesh.h"
@@ -10,20 +12,32 @@
 
 namespace bodyskel {
 
+struct SpeckOptions {
+  // Pieces whose bounding-box diagonal is under this fraction of the body's box are
+  // specks. The body's box: the largest piece's, grown by every piece of at least that
+  // size relative to the largest piece whose box overlaps it (clothes as separate shells,
+  // where the largest piece may be only the trousers). Default 0.05: a hand-sized piece of
+  // a 1.8 m body (9 cm) is kept (shoes, hair, a glove as separate shells); crumbs are not.
+  float relative_size = 0.05f;
+  // A piece whose vertices spread less than this fraction across their plane of best fit
+  // as along it (the square roots of the smallest and the largest eigenvalue of their
+  // covariance) is a flat sheet: never the body, whatever its size, unless every piece is
+  // one. Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
+  // flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's shell more.
+  float flat_ratio = 0.02f;
+};
+
 struct BodyPieces {
   // The pieces kept, vertices renumbered, and for each kept vertex its index in the input.
   // Both empty when nothing was dropped (then the input itself is the body, uncopied).
   Mesh mesh;
   std::vector<uint32_t> input_vertex;
-  uint32_t dropped_pieces = 0;
+  uint32_t dropped_pieces = 0;    // specks and sheets
   uint32_t dropped_vertices = 0;
+  uint32_t dropped_sheets = 0;    // of dropped_pieces, the flat sheets
+  uint32_t dropped_sheet_vertices = 0;
 };
 
-// Keeps the connected pieces whose bounding-box diagonal is at least `relative_size` times
-// that of the body's box: the largest piece's box grown by every piece of at least that
-// size relative to the largest piece whose box overlaps it (clothes as separate shells,
-// where the largest piece may be only the trousers). Default 0.05: a hand-sized piece of a
-// 1.8 m body (9 cm) is kept (shoes, hair, a glove as separate shells); crumbs are not.
-BodyPieces drop_specks(const Mesh& mesh, float relative_size = 0.05f);
+BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& options = {});
 
 }  // namespace bodyskel

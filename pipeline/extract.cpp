@@ -53,9 +53,14 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   StageClock clock(r.timings);
   const BodyPieces pieces = drop_specks(mesh);
   const Mesh& body = pieces.dropped_pieces ? pieces.mesh : mesh;
-  if (pieces.dropped_pieces)
-    r.warnings.push_back(std::to_string(pieces.dropped_pieces) + " small floating piece(s) (" +
-                         std::to_string(pieces.dropped_vertices) + " vertices) ignored as specks");
+  if (pieces.dropped_sheets)
+    r.warnings.push_back(std::to_string(pieces.dropped_sheets) + " flat sheet(s) (" +
+                         std::to_string(pieces.dropped_sheet_vertices) +
+                         " vertices: a floor, a wall or a card) ignored as not the body");
+  if (const uint32_t specks = pieces.dropped_pieces - pieces.dropped_sheets)
+    r.warnings.push_back(std::to_string(specks) + " small floating piece(s) (" +
+                         std::to_string(pieces.dropped_vertices - pieces.dropped_sheet_vertices) +
+                         " vertices) ignored as specks");
   r.frame = find_body_frame(body, engine, opt.orientation);
   const Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");

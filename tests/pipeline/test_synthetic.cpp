@@ -3,9 +3,11 @@
 // ../shared/tools/score.py, and the part labels against the generator's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +124,42 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_EQ(r.frame.up.axis, Axis::Y);
   EXPECT_EQ(r.frame.up.sign, 1);
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
+TEST(Synthetic, FloorLargerThanTheBodyIsIgnored) {
+  // A scan that kept the floor: a flat sheet three statures across, 5 mm under the soles,
+  // larger than the body (by size alone it was the body, and extraction failed: "no
+  // cross-section between the armpits and the head top"). The floor is dropped as a sheet:
+  // the same joints and labels as without it, its vertices labelled no part.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(random_body_params(5, RandomBodyOptions{.pose = Pose::A}), gen);
+  const ExtractResult plain = extract_skeleton(body.mesh, test::tbb_engine());
+  const float H = plain.frame.stature;
+  Mesh scan = body.mesh;
+  const uint32_t first = scan.vertex_count();
+  const Vec3 up = body.up.vector();
+  float sole = std::numeric_limits<float>::infinity();
+  for (const Vec3& p : body.mesh.positions) sole = std::min(sole, p.dot(up));
+  const Vec3 a = body.forward, b = up.cross(body.forward), centre = (sole - 0.005f * H) * up;
+  constexpr uint32_t n = 100;
+  for (uint32_t i = 0; i <= n; ++i)
+    for (uint32_t j = 0; j <= n; ++j)
+      scan.positions.push_back(centre + 3 * H * ((static_cast<float>(i) / n - 0.5f) * a + (static_cast<float>(j) / n - 0.5f) * b));
+  for (uint32_t i = 0; i < n; ++i)
+    for (uint32_t j = 0; j < n; ++j) {
+      const uint32_t q = first + i * (n + 1) + j;
+      scan.triangles.push_back({q, q + n + 1, q + 1});
+      scan.triangles.push_back({q + 1, q + n + 1, q + n + 2});
+    }
+  const ExtractResult r = extract_skeleton(scan, test::tbb_engine());
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("flat sheet") != std::string::npos; }));
+  for (int j = 0; j < kJointCount; ++j)
+    EXPECT_LT((r.joints.position[j] - plain.joints.position[j]).norm(), 1e-4f * H) << joint_name(static_cast<Joint>(j));
+  ASSERT_EQ(r.segmentation.vertex_part.size(), scan.vertex_count());
+  for (uint32_t v = 0; v < scan.vertex_count(); ++v)
+    ASSERT_EQ(r.segmentation.vertex_part[v], v < first ? plain.segmentation.vertex_part[v] : kNoPart) << v;
 }
 
 TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {

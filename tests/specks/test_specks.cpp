@@ -1,7 +1,10 @@
-// drop_specks on pieces made of boxes: what is kept, what is dropped, and the vertex map.
+// drop_specks on pieces made of boxes and grids: what is kept, what is dropped, and the
+// vertex map.
 #include <gtest/gtest.h>
 
 #include "algo/specks.h"
+
+#include <cmath>
 
 namespace bodyskel {
 namespace {
@@ -55,6 +58,52 @@ TEST(Specks, NothingToDropLeavesTheMeshUncopied) {
   EXPECT_TRUE(p.mesh.positions.empty());
   EXPECT_TRUE(p.input_vertex.empty());
   EXPECT_EQ(drop_specks(Mesh{}).dropped_pieces, 0u);  // empty input: nothing, no crash
+}
+
+// An open sheet: a grid of n x n quads over [0, 1]^2, mapped by `at`.
+template <typename At>
+void add_grid(Mesh& m, int n, At at) {
+  const uint32_t b = m.vertex_count(), row = static_cast<uint32_t>(n + 1);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) m.positions.push_back(at(static_cast<float>(i) / n, static_cast<float>(j) / n));
+  for (uint32_t i = 0; i < static_cast<uint32_t>(n); ++i)
+    for (uint32_t j = 0; j < static_cast<uint32_t>(n); ++j) {
+      const uint32_t p = b + i * row + j;
+      m.triangles.push_back({p, p + row, p + 1});
+      m.triangles.push_back({p + 1, p + row, p + row + 1});
+    }
+}
+
+TEST(Specks, FlatSheetsAreNeverTheBodyWhateverTheirSize) {
+  // A floor 4 m across under a 1.8 m body (larger than it: by size alone it would be the
+  // body) and a thin slab (a platform 2 cm thick) are sheets; a curved sheet (a cape's
+  // shell, half a cylinder) is not.
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_grid(m, 8, [](float u, float v) { return Vec3(4 * u - 2, 4 * v - 2, -0.01f); });
+  add_box(m, Vec3(-1.5f, -1.5f, -0.05f), Vec3(1.5f, 1.5f, -0.03f));
+  add_grid(m, 8, [](float u, float v) {
+    const float a = static_cast<float>(M_PI) * u;
+    return Vec3(0.2f + 0.3f * std::cos(a), 0.15f - 0.3f * std::sin(a), 0.6f + v);
+  });
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.dropped_pieces, 2u);
+  EXPECT_EQ(p.dropped_sheets, 2u);
+  EXPECT_EQ(p.dropped_sheet_vertices, 81u + 8u);
+  EXPECT_EQ(p.dropped_vertices, p.dropped_sheet_vertices);
+  ASSERT_EQ(p.mesh.vertex_count(), 8u + 81u);  // the body and the cape
+  EXPECT_EQ(p.input_vertex[8], 8u + 81u + 8u);  // the cape's first vertex, after both sheets
+  SpeckOptions lax;
+  lax.flat_ratio = 0;  // no sheets: the floor, now the largest piece, keeps everything
+  EXPECT_EQ(drop_specks(m, lax).dropped_pieces, 0u);
+}
+
+TEST(Specks, OnlySheetsMeansNoneIsDropped) {
+  // A flat input is not a body, but that is for the later stages to say.
+  Mesh m;
+  add_grid(m, 4, [](float u, float v) { return Vec3(u, v, 0); });
+  add_grid(m, 4, [](float u, float v) { return Vec3(u, 0.5f, v); });
+  EXPECT_EQ(drop_specks(m).dropped_pieces, 0u);
 }
 
 }  // namespace
