@@ -35,11 +35,49 @@ std::vector<uint8_t> flat_pieces(const Mesh& mesh, const Components& comps, floa
   return flat;
 }
 
+// The mesh without the ground plane's triangles and the vertices only they used; for each
+// vertex left, its index in the input.
+struct Remains {
+  Mesh mesh;
+  std::vector<uint32_t> input_vertex;
+};
+
+Remains without_ground(const Mesh& mesh, const GroundPlane& ground) {
+  Remains out;
+  out.mesh.meta = mesh.meta;
+  std::vector<uint32_t> index(mesh.vertex_count(), UINT32_MAX);
+  for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (ground.on_plane[t]) continue;
+    Tri tri = mesh.triangles[t];
+    for (uint32_t& v : tri) {
+      if (index[v] == UINT32_MAX) {
+        index[v] = static_cast<uint32_t>(out.input_vertex.size());
+        out.input_vertex.push_back(v);
+        out.mesh.positions.push_back(mesh.positions[v]);
+      }
+      v = index[v];
+    }
+    out.mesh.triangles.push_back(tri);
+  }
+  return out;
+}
+
 }  // namespace
 
-BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& opt) {
-  const Components comps = connected_components(mesh);
+BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
   BodyPieces out;
+  // Pieces are judged on what the ground leaves; `to_input` maps its vertices back.
+  const std::optional<GroundPlane> ground = find_ground_plane(input, opt.ground);
+  Remains remains;
+  if (ground) {
+    remains = without_ground(input, *ground);
+    out.ground_triangles = ground->triangles;
+    out.ground_vertices = input.vertex_count() - static_cast<uint32_t>(remains.input_vertex.size());
+  }
+  const Mesh& mesh = ground ? remains.mesh : input;
+  auto to_input = [&](uint32_t v) { return ground ? remains.input_vertex[v] : v; };
+
+  const Components comps = connected_components(mesh);
   if (comps.count == 0) return out;
   std::vector<Aabb> box(comps.count);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
@@ -60,12 +98,15 @@ BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& opt) {
         in_body[c] = grew = true;
       }
   }
+  // Dropped for being flat (counted as sheets) only where their size would keep them.
   std::vector<uint8_t> keep(comps.count);
-  for (uint32_t c = 0; c < comps.count; ++c)
-    keep[c] = !sheet[c] && box[c].diagonal() >= opt.relative_size * body.diagonal();
-
+  for (uint32_t c = 0; c < comps.count; ++c) {
+    const bool large = box[c].diagonal() >= opt.relative_size * body.diagonal();
+    keep[c] = large && !sheet[c];
+    sheet[c] = large && sheet[c];
+  }
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
-  if (out.dropped_pieces == 0) return out;
+  if (!out.dropped_any()) return out;
   out.dropped_sheets = static_cast<uint32_t>(std::count(sheet.begin(), sheet.end(), 1));
   out.mesh.meta = mesh.meta;
   std::vector<uint32_t> index(mesh.vertex_count(), UINT32_MAX);
@@ -77,7 +118,7 @@ BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& opt) {
       continue;
     }
     index[v] = static_cast<uint32_t>(out.input_vertex.size());
-    out.input_vertex.push_back(v);
+    out.input_vertex.push_back(to_input(v));
     out.mesh.positions.push_back(mesh.positions[v]);
   }
   for (const Tri& t : mesh.triangles)

@@ -1,10 +1,11 @@
-// Specks and sheets: connected pieces that are not the body. They are taken out before
-// orientation and segmentation, since a speck below the feet or above the head would
-// change the stature, and one near the floor would pass for a foot; a flat sheet (the
-// floor or a wall a scan kept, a backdrop, a card of hair) can be larger than the body
-// and would be taken for it, or tilt the up axis.
+// Specks, sheets and the ground: what is not the body. Taken out before orientation and
+// segmentation, since a speck below the feet or above the head would change the stature,
+// and one near the floor would pass for a foot; a flat sheet (the floor or a wall a scan
+// kept, a backdrop, a card of hair) can be larger than the body and would be taken for
+// it, or tilt the up axis; so can a floor fused to the soles (algo/ground_plane).
 #pragma once
 
+#include "algo/ground_plane.h"
 #include "core/mesh.h"
 
 #include <cstdint>
@@ -25,6 +26,9 @@ struct SpeckOptions {
   // one. Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
   // flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's shell more.
   float flat_ratio = 0.02f;
+  // The ground plane's triangles go first (find_ground_plane), then the pieces are judged
+  // on what is left.
+  GroundPlaneOptions ground;
 };
 
 struct BodyPieces {
@@ -32,10 +36,13 @@ struct BodyPieces {
   // Both empty when nothing was dropped (then the input itself is the body, uncopied).
   Mesh mesh;
   std::vector<uint32_t> input_vertex;
-  uint32_t dropped_pieces = 0;    // specks and sheets
-  uint32_t dropped_vertices = 0;
+  uint32_t ground_triangles = 0;  // on the ground plane, dropped
+  uint32_t ground_vertices = 0;   // only on those triangles, dropped
+  uint32_t dropped_pieces = 0;    // specks and sheets, of what the ground left
+  uint32_t dropped_vertices = 0;  // theirs
   uint32_t dropped_sheets = 0;    // of dropped_pieces, the flat sheets
   uint32_t dropped_sheet_vertices = 0;
+  bool dropped_any() const { return ground_triangles > 0 || dropped_pieces > 0; }
 };
 
 BodyPieces drop_specks(const Mesh& mesh, const SpeckOptions& options = {});

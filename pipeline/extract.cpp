@@ -52,7 +52,10 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   ExtractResult r;
   StageClock clock(r.timings);
   const BodyPieces pieces = drop_specks(mesh);
-  const Mesh& body = pieces.dropped_pieces ? pieces.mesh : mesh;
+  const Mesh& body = pieces.dropped_any() ? pieces.mesh : mesh;
+  if (pieces.ground_triangles)
+    r.warnings.push_back("a ground plane (" + std::to_string(pieces.ground_triangles) +
+                         " triangles: a floor or a wall the scan kept) ignored as not the body");
   if (pieces.dropped_sheets)
     r.warnings.push_back(std::to_string(pieces.dropped_sheets) + " flat sheet(s) (" +
                          std::to_string(pieces.dropped_sheet_vertices) +
@@ -93,7 +96,7 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   follow_limb_flesh(canonical, joints.joints, r.skeleton, r.segmentation.vertex_part);
   clock.lap("joints");
 
-  if (pieces.dropped_pieces) to_input_vertices(r, pieces, mesh.vertex_count());
+  if (pieces.dropped_any()) to_input_vertices(r, pieces, mesh.vertex_count());
   r.warnings.insert(r.warnings.end(), r.segmentation.warnings.begin(), r.segmentation.warnings.end());
   r.warnings.insert(r.warnings.end(), joints.warnings.begin(), joints.warnings.end());
   return r;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,7 @@
 #include "io/mesh_cleanup.h"
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
+#include "support/mesh_pieces.h"
 
 namespace bodyskel {
 namespace {
@@ -126,40 +128,76 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
-TEST(Synthetic, FloorLargerThanTheBodyIsIgnored) {
-  // A scan that kept the floor: a flat sheet three statures across, 5 mm under the soles,
-  // larger than the body (by size alone it was the body, and extraction failed: "no
-  // cross-section between the armpits and the head top"). The floor is dropped as a sheet:
-  // the same joints and labels as without it, its vertices labelled no part.
-  GenOptions gen;
-  gen.target_triangles = 20000;
-  const SyntheticBody body = generate_body(random_body_params(5, RandomBodyOptions{.pose = Pose::A}), gen);
-  const ExtractResult plain = extract_skeleton(body.mesh, test::tbb_engine());
-  const float H = plain.frame.stature;
-  Mesh scan = body.mesh;
-  const uint32_t first = scan.vertex_count();
-  const Vec3 up = body.up.vector();
-  float sole = std::numeric_limits<float>::infinity();
-  for (const Vec3& p : body.mesh.positions) sole = std::min(sole, p.dot(up));
-  const Vec3 a = body.forward, b = up.cross(body.forward), centre = (sole - 0.005f * H) * up;
-  constexpr uint32_t n = 100;
-  for (uint32_t i = 0; i <= n; ++i)
-    for (uint32_t j = 0; j <= n; ++j)
-      scan.positions.push_back(centre + 3 * H * ((static_cast<float>(i) / n - 0.5f) * a + (static_cast<float>(j) / n - 0.5f) * b));
-  for (uint32_t i = 0; i < n; ++i)
-    for (uint32_t j = 0; j < n; ++j) {
-      const uint32_t q = first + i * (n + 1) + j;
-      scan.triangles.push_back({q, q + n + 1, q + 1});
-      scan.triangles.push_back({q + 1, q + n + 1, q + n + 2});
+// A body scan that kept the floor: a grid three statures across (20k triangles), `below`
+// (fraction of stature) under the soles; `fused`: welded to the lowest body vertices by a
+// triangle each, as a scan joins the soles to the floor.
+struct ScanOnAFloor {
+  SyntheticBody body;
+  ExtractResult plain;  // the body alone
+  Mesh scan;
+  uint32_t first_floor_vertex = 0;
+  ScanOnAFloor(float below, bool fused) {
+    GenOptions gen;
+    gen.target_triangles = 20000;
+    body = generate_body(random_body_params(5, RandomBodyOptions{.pose = Pose::A}), gen);
+    plain = extract_skeleton(body.mesh, test::tbb_engine());
+    const float H = plain.frame.stature;
+    const Vec3 up = body.up.vector(), a = body.forward, b = up.cross(body.forward);
+    std::vector<uint32_t> lowest(body.mesh.vertex_count());
+    std::iota(lowest.begin(), lowest.end(), 0u);
+    std::sort(lowest.begin(), lowest.end(),
+              [&](uint32_t p, uint32_t q) { return body.mesh.positions[p].dot(up) < body.mesh.positions[q].dot(up); });
+    const float sole = body.mesh.positions[lowest[0]].dot(up);
+    scan = body.mesh;
+    constexpr uint32_t n = 100;
+    const float side = 3 * H;
+    const Vec3 corner = (sole - below * H) * up - 0.5f * side * (a + b);
+    first_floor_vertex = test::add_grid(scan, n, [&](float u, float v) { return Vec3(corner + side * (u * a + v * b)); });
+    if (!fused) return;
+    for (size_t k = 0; k < 12; ++k) {  // both feet's lowest vertices
+      const Vec3 p = body.mesh.positions[lowest[k]] - corner;
+      const uint32_t i = std::min(n - 1, static_cast<uint32_t>(std::lround(p.dot(a) / side * n)));
+      const uint32_t j = std::min(n - 1, static_cast<uint32_t>(std::lround(p.dot(b) / side * n)));
+      const uint32_t q = first_floor_vertex + i * (n + 1) + j;
+      scan.triangles.push_back({lowest[k], q, q + 1});
     }
-  const ExtractResult r = extract_skeleton(scan, test::tbb_engine());
+  }
+};
+
+TEST(Synthetic, FloorLargerThanTheBodyIsIgnored) {
+  // A separate floor 2 cm under the soles, larger than the body: by size alone it was the
+  // body, and extraction failed ("no cross-section between the armpits and the head
+  // top"). It is dropped as a flat sheet: the same joints and labels as without it, its
+  // vertices labelled no part.
+  const ScanOnAFloor s(0.012f, false);
+  const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
   EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
                           [](const std::string& w) { return w.find("flat sheet") != std::string::npos; }));
   for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT((r.joints.position[j] - plain.joints.position[j]).norm(), 1e-4f * H) << joint_name(static_cast<Joint>(j));
-  ASSERT_EQ(r.segmentation.vertex_part.size(), scan.vertex_count());
-  for (uint32_t v = 0; v < scan.vertex_count(); ++v)
-    ASSERT_EQ(r.segmentation.vertex_part[v], v < first ? plain.segmentation.vertex_part[v] : kNoPart) << v;
+    EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 1e-4f * s.plain.frame.stature)
+        << joint_name(static_cast<Joint>(j));
+  ASSERT_EQ(r.segmentation.vertex_part.size(), s.scan.vertex_count());
+  for (uint32_t v = 0; v < s.scan.vertex_count(); ++v)
+    ASSERT_EQ(r.segmentation.vertex_part[v], v < s.first_floor_vertex ? s.plain.segmentation.vertex_part[v] : kNoPart)
+        << v;
+}
+
+TEST(Synthetic, FloorFusedToTheSolesIsIgnored) {
+  // The floor at the soles' height and welded to them: one piece with the body, whose
+  // largest flat area turned the up axis (the body came out upside down). The ground
+  // plane goes, the soles with it: the up axis and the joints as without the floor, but
+  // for the feet's lowest flesh (measured: two joints 0.3-0.4 % of stature off, the rest
+  // under 0.001 %).
+  const ScanOnAFloor s(0.0f, true);
+  const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("ground plane") != std::string::npos; }));
+  EXPECT_EQ(r.frame.up, s.plain.frame.up);
+  for (int j = 0; j < kJointCount; ++j)
+    EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 0.01f * s.plain.frame.stature)
+        << joint_name(static_cast<Joint>(j));
+  for (uint32_t v = s.first_floor_vertex; v < s.scan.vertex_count(); ++v)
+    ASSERT_EQ(r.segmentation.vertex_part[v], kNoPart) << v;
 }
 
 TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {

@@ -3,23 +3,15 @@
 #include <gtest/gtest.h>
 
 #include "algo/specks.h"
+#include "support/mesh_pieces.h"
 
 #include <cmath>
 
 namespace bodyskel {
 namespace {
 
-// A closed box (8 vertices, 12 triangles) as a separate piece.
-void add_box(Mesh& m, const Vec3& lo, const Vec3& hi) {
-  const uint32_t b = m.vertex_count();
-  for (int i = 0; i < 8; ++i)
-    m.positions.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const uint32_t faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-  for (const auto& f : faces) {
-    m.triangles.push_back({b + f[0], b + f[1], b + f[2]});
-    m.triangles.push_back({b + f[0], b + f[2], b + f[3]});
-  }
-}
+using test::add_box;
+using test::add_grid;
 
 TEST(Specks, CrumbsGoAndTheVertexMapLeadsBack) {
   Mesh m;
@@ -58,20 +50,6 @@ TEST(Specks, NothingToDropLeavesTheMeshUncopied) {
   EXPECT_TRUE(p.mesh.positions.empty());
   EXPECT_TRUE(p.input_vertex.empty());
   EXPECT_EQ(drop_specks(Mesh{}).dropped_pieces, 0u);  // empty input: nothing, no crash
-}
-
-// An open sheet: a grid of n x n quads over [0, 1]^2, mapped by `at`.
-template <typename At>
-void add_grid(Mesh& m, int n, At at) {
-  const uint32_t b = m.vertex_count(), row = static_cast<uint32_t>(n + 1);
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) m.positions.push_back(at(static_cast<float>(i) / n, static_cast<float>(j) / n));
-  for (uint32_t i = 0; i < static_cast<uint32_t>(n); ++i)
-    for (uint32_t j = 0; j < static_cast<uint32_t>(n); ++j) {
-      const uint32_t p = b + i * row + j;
-      m.triangles.push_back({p, p + row, p + 1});
-      m.triangles.push_back({p + 1, p + row, p + row + 1});
-    }
 }
 
 TEST(Specks, FlatSheetsAreNeverTheBodyWhateverTheirSize) {

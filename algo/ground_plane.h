@@ -1,0 +1,55 @@
+// Ground plane: the floor (or a wall) a scan kept, fused to the body.
+//
+// A booth or photogrammetry scan often keeps a patch of the floor welded to the soles: one
+// connected piece, so drop_specks cannot take it away, and the largest flat area of the
+// mesh, which turns the up axis (measured: a 60k body on a 3 m floor plate joined at the
+// soles came out upside down, joints 45 % of the diagonal off). This finds the plane that
+// holds a large share of the surface with the rest of the mesh on one side of it and is
+// joined to it in a small region; its triangles are not the body. The soles, on the floor,
+// go with it.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace bodyskel {
+
+struct GroundPlaneOptions {
+  // The plane's triangles hold at least this share of the mesh's area. Default 0.15: a
+  // floor patch 1 m across under a standing body holds ~30 % of the area; the flat soles
+  // of a body alone hold ~3 %.
+  float min_share = 0.15f;
+  // ... and the rest at least this share of its area on one side of the plane: a floor or
+  // a wall, not a flat face through the body's middle.
+  float one_side = 0.99f;
+  // A triangle is on the plane when its corners lie within this fraction of the mesh's
+  // box diagonal of it (~5 mm for a 2.5 m box, a scanner's noise on a floor) and its normal
+  // within max_angle_deg of the plane's.
+  float tolerance = 0.002f;
+  float max_angle_deg = 15.0f;
+  // ... and it is fused to the rest, which meets it in a region (the box of the corners
+  // they share, in the plane) under 1 / min_overhang of the plane's area: the soles on a
+  // floor. A plane that is a piece of its own is left to drop_specks (a flat sheet); the
+  // face of a box-like body is met by the rest all round its rim. Default 3: soles boxed
+  // in ~0.1 m^2 on a floor 1 m across (0.8 m^2) pass.
+  float min_overhang = 3.0f;
+  // Candidates are found on at most this many triangles (an even stride through them);
+  // the plane's triangles are then collected from all of them.
+  uint32_t sample = 65536;
+};
+
+struct GroundPlane {
+  Vec3 normal = Vec3::UnitY();   // unit, pointing to the side the body is on
+  float offset = 0;              // the plane: dot(normal, p) = offset
+  std::vector<uint8_t> on_plane;  // per triangle: 1 when it lies on the plane
+  uint32_t triangles = 0;         // count of on_plane
+  double share = 0;               // of the mesh's area
+};
+
+// The ground plane, if the mesh has one. TBB-parallel over the triangles.
+std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlaneOptions& options = {});
+
+}  // namespace bodyskel

@@ -1,0 +1,71 @@
+// find_ground_plane on boxes standing on grids: a fused floor is found, with its normal
+// towards the body; a body alone, a cube's face, a plane through the middle and a
+// separate sheet are not ground.
+#include <gtest/gtest.h>
+
+#include "algo/ground_plane.h"
+#include "support/mesh_pieces.h"
+
+#include <cmath>
+
+namespace bodyskel {
+namespace {
+
+using test::add_box;
+
+// The square [-1, 1]^2 at height z, 20 x 20 quads facing +z (-z with `flip`).
+uint32_t add_floor(Mesh& m, float z, bool flip = false) {
+  return test::add_grid(m, 20, [z](float u, float v) { return Vec3(2 * u - 1, 2 * v - 1, z); }, flip);
+}
+
+// A body-sized box standing at the origin on the floor grid, welded to it by a triangle
+// at one of its bottom corners (a scan joins the soles to the floor).
+Mesh body_on_floor(bool flip) {
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  const uint32_t floor = add_floor(m, 0, flip);
+  const uint32_t centre = floor + 10 * 21 + 10;  // the grid vertex at (0, 0): the box's corner 0
+  m.triangles.push_back({0, centre + 21, centre + 22});
+  return m;
+}
+
+TEST(GroundPlane, FloorFusedToTheBodyIsFoundWithItsNormalTowardsIt) {
+  for (bool flip : {false, true}) {
+    const Mesh m = body_on_floor(flip);
+    const std::optional<GroundPlane> g = find_ground_plane(m);
+    ASSERT_TRUE(g.has_value()) << flip;
+    EXPECT_NEAR(g->normal.z(), 1.0f, 1e-5f);
+    EXPECT_NEAR(g->offset, 0.0f, 1e-5f);
+    // The floor's 800 triangles, the weld and the box's bottom face (on the floor, as
+    // soles are); the rest meets them at the bottom face's rim.
+    EXPECT_EQ(g->triangles, 803u);
+    for (uint32_t t = 0; t < 12; ++t) EXPECT_EQ(g->on_plane[t], t < 2 ? 1 : 0) << t;  // bottom face first
+    EXPECT_NEAR(g->share, (4.0 + 0.12) / (4.0 + 2.76), 1e-3);
+    GroundPlaneOptions more;
+    more.min_share = 0.7f;
+    EXPECT_FALSE(find_ground_plane(m, more).has_value());
+  }
+}
+
+TEST(GroundPlane, NoneUnderABodyAloneOrOnACubesFace) {
+  Mesh body;
+  add_box(body, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  EXPECT_FALSE(find_ground_plane(body).has_value());  // its largest face holds 26 %, met all round
+  Mesh cube;
+  add_box(cube, Vec3(0, 0, 0), Vec3(1, 1, 1));  // each face a sixth, the rest on one side
+  EXPECT_FALSE(find_ground_plane(cube).has_value());
+  EXPECT_FALSE(find_ground_plane(Mesh{}).has_value());
+}
+
+TEST(GroundPlane, NoneThroughTheMiddleOrAsAPieceOfItsOwn) {
+  Mesh middle = body_on_floor(false);
+  add_box(middle, Vec3(0, 0, -1.8f), Vec3(0.4f, 0.3f, -0.01f));  // the same below the sheet
+  EXPECT_FALSE(find_ground_plane(middle).has_value());
+  Mesh apart;
+  add_box(apart, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_floor(apart, -0.05f);  // not joined: drop_specks' flat sheet
+  EXPECT_FALSE(find_ground_plane(apart).has_value());
+}
+
+}  // namespace
+}  // namespace bodyskel
