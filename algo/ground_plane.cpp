@@ -28,19 +28,22 @@ Face face(const Mesh& mesh, uint32_t t) {
   return {length > 0 ? Vec3(cross / length) : Vec3::Zero(), 0.5f * length, (a + b + c) / 3.0f};
 }
 
-// The normal with its first non-zero component positive: a scan's floor may be wound
-// either way, and both windings are one plane.
+// The normal with its largest component positive: a scan's floor may be wound either
+// way, and both windings are one plane (the first non-zero component would split a noisy
+// floor's normals, near zero across it, between the two signs).
 Vec3 canonical_sign(const Vec3& n) {
-  for (int i = 0; i < 3; ++i)
-    if (n[i] != 0) return n[i] > 0 ? n : Vec3(-n);
-  return n;
+  Eigen::Index largest;
+  n.cwiseAbs().maxCoeff(&largest);
+  return n[largest] >= 0 ? n : Vec3(-n);
 }
 
-// Area sums of the full pass.
+// Area sums of the full pass: all, on the plane, rising above and below it.
 struct Areas {
-  double on = 0, above = 0, below = 0;
-  uint32_t triangles = 0;
-  Areas operator+(const Areas& o) const { return {on + o.on, above + o.above, below + o.below, triangles + o.triangles}; }
+  double all = 0, on = 0, above = 0, below = 0;
+  uint32_t triangles = 0;  // on the plane
+  Areas operator+(const Areas& o) const {
+    return {all + o.all, on + o.on, above + o.above, below + o.below, triangles + o.triangles};
+  }
 };
 
 }  // namespace
@@ -51,72 +54,97 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   if (!(diagonal > 0) || !std::isfinite(diagonal)) return std::nullopt;
   const float tolerance = opt.tolerance * diagonal;
 
-  // The candidate: the cell of (normal, offset) holding the most area of the sampled
-  // triangles. Normal cells of ~7 degrees (components rounded at 1/8), offset cells of
-  // four tolerances; sequential, over at most `sample` triangles.
+  // The candidate, from at most `sample` triangles (sequential): first the direction, the
+  // cell of normals (components rounded at 1/4, ~14 degrees) holding the most area, and
+  // its area-weighted mean normal; then, over the triangles within max_angle_deg of that,
+  // the offset bin (four tolerances wide) holding the most area with its neighbours. In
+  // two steps since a noisy floor's own normals scatter its offsets far from the origin.
   const uint32_t stride = std::max<uint32_t>(1, n / std::max<uint32_t>(opt.sample, 1));
-  const double cell_width = 4.0 * static_cast<double>(tolerance);
-  auto cell_of = [&](const Vec3& normal, const Vec3& centroid) {
-    uint64_t key = 0;
-    for (int i = 0; i < 3; ++i) key = key << 5 | static_cast<uint64_t>(std::lround(normal[i] * 8.0f) + 8);
-    const double d = std::floor(static_cast<double>(normal.dot(centroid)) / cell_width);
-    return key << 40 | (static_cast<uint64_t>(static_cast<int64_t>(std::clamp(d, -1e11, 1e11)) + (int64_t(1) << 39)) & ((uint64_t(1) << 40) - 1));
+  std::vector<std::pair<uint32_t, Face>> sample;  // triangle, its face with canonical_sign
+  sample.reserve(n / stride + 1);
+  for (uint32_t t = 0; t < n; t += stride)
+    if (Face f = face(mesh, t); f.area > 0) {
+      f.normal = canonical_sign(f.normal);
+      sample.emplace_back(t, f);
+    }
+  auto direction_cell = [](const Vec3& normal) {
+    uint32_t key = 0;
+    for (int i = 0; i < 3; ++i) key = key << 4 | static_cast<uint32_t>(std::lround(normal[i] * 4.0f) + 4);
+    return key;
   };
-  std::unordered_map<uint64_t, double> cells;
-  uint64_t best = 0;
-  double best_area = 0, sampled = 0;
-  for (uint32_t t = 0; t < n; t += stride) {
-    const Face f = face(mesh, t);
-    if (!(f.area > 0)) continue;
-    const uint64_t key = cell_of(canonical_sign(f.normal), f.centroid);
-    double& area = cells[key];
-    area += f.area;
-    sampled += f.area;
-    if (area > best_area) best_area = area, best = key;
-  }
-  // Far too little in the best cell for the share, even if a plane's triangles fell into
-  // two offset cells: no plane (the common case, a body alone, ends here).
-  if (!(best_area > 0) || best_area < 0.5 * static_cast<double>(opt.min_share) * sampled) return std::nullopt;
-  // The cell's plane: its sampled triangles' area-weighted normal and offset.
+  std::unordered_map<uint32_t, double> directions;
+  double sampled = 0;
+  for (const auto& [t, f] : sample) directions[direction_cell(f.normal)] += f.area, sampled += f.area;
+  if (!(sampled > 0)) return std::nullopt;
+  const uint32_t direction = std::max_element(directions.begin(), directions.end(), [](const auto& a, const auto& b) {
+                               return a.second < b.second;
+                             })->first;
   Vec3 normal_sum = Vec3::Zero();
-  double offset_sum = 0, weight = 0;
-  for (uint32_t t = 0; t < n; t += stride) {
-    const Face f = face(mesh, t);
-    const Vec3 normal = canonical_sign(f.normal);
-    if (!(f.area > 0) || cell_of(normal, f.centroid) != best) continue;
-    normal_sum += f.area * normal;
-    offset_sum += static_cast<double>(f.area) * normal.dot(f.centroid);
-    weight += f.area;
-  }
+  for (const auto& [t, f] : sample)
+    if (direction_cell(f.normal) == direction) normal_sum += f.area * f.normal;
   GroundPlane plane;
   plane.normal = normal_sum.normalized();
-  plane.offset = static_cast<float>(offset_sum / weight);
   if (!plane.normal.allFinite()) return std::nullopt;
-
-  // Every triangle: on the plane (either winding), or the side its centroid is on.
   const float min_cos = std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  auto facing = [&](const Face& f) { return std::abs(f.normal.dot(plane.normal)) >= min_cos; };
+  const double bin_width = 4.0 * static_cast<double>(tolerance);
+  auto bin_of = [&](const Face& f) { return static_cast<int64_t>(std::floor(plane.normal.dot(f.centroid) / bin_width)); };
+  std::unordered_map<int64_t, double> offsets;
+  for (const auto& [t, f] : sample)
+    if (facing(f)) offsets[bin_of(f)] += f.area;
+  auto around = [&](int64_t bin) {
+    double area = 0;
+    for (int64_t b = bin - 1; b <= bin + 1; ++b)
+      if (auto it = offsets.find(b); it != offsets.end()) area += it->second;
+    return area;
+  };
+  int64_t best = 0;
+  double best_area = 0;
+  for (const auto& [bin, area] : offsets)
+    if (const double a = around(bin); a > best_area) best_area = a, best = bin;
+  double offset_sum = 0, weight = 0;
+  for (const auto& [t, f] : sample)
+    if (facing(f) && std::abs(bin_of(f) - best) <= 1) offset_sum += f.area * plane.normal.dot(f.centroid), weight += f.area;
+  if (!(weight > 0)) return std::nullopt;
+  plane.offset = static_cast<float>(offset_sum / weight);
+
+  auto height = [&](uint32_t v) { return plane.normal.dot(mesh.positions[v]) - plane.offset; };
+  auto lies_on = [&](const Tri& tri, const Face& f) {
+    return facing(f) && std::all_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) <= tolerance; });
+  };
+  // The sample's share on the plane, within a fifth of the limit: no plane (the common
+  // case, a body alone, ends here, before the pass over every triangle).
+  double sampled_on = 0;
+  for (const auto& [t, f] : sample)
+    if (lies_on(mesh.triangles[t], f)) sampled_on += f.area;
+  if (sampled_on < 0.8 * static_cast<double>(opt.min_share) * sampled) return std::nullopt;
+
+  // Every triangle: on the plane (either winding); rising off it (a corner past three
+  // tolerances), on the side its centroid is on; or neither, near the plane (a noisy
+  // floor's own triangles that missed it), which counts for no side.
   plane.on_plane.assign(n, 0);
+  auto rises = [&](const Tri& tri) {
+    return std::any_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) > 3 * tolerance; });
+  };
   const Areas areas = tbb::parallel_reduce(
       tbb::blocked_range<uint32_t>(0, n), Areas{},
       [&](const tbb::blocked_range<uint32_t>& r, Areas acc) {
         for (uint32_t t = r.begin(); t != r.end(); ++t) {
+          const Tri& tri = mesh.triangles[t];
           const Face f = face(mesh, t);
-          bool on = std::abs(f.normal.dot(plane.normal)) >= min_cos;
-          for (uint32_t v : mesh.triangles[t])
-            on = on && std::abs(plane.normal.dot(mesh.positions[v]) - plane.offset) <= tolerance;
-          if (on) {
+          acc.all += f.area;
+          if (lies_on(tri, f)) {
             plane.on_plane[t] = 1;
             acc.on += f.area;
             ++acc.triangles;
-          } else {
+          } else if (rises(tri)) {
             (plane.normal.dot(f.centroid) > plane.offset ? acc.above : acc.below) += f.area;
           }
         }
         return acc;
       },
       std::plus<Areas>());
-  const double total = areas.on + areas.above + areas.below;
-  plane.share = total > 0 ? areas.on / total : 0;
+  plane.share = areas.all > 0 ? areas.on / areas.all : 0;
   plane.triangles = areas.triangles;
   const double rest = areas.above + areas.below;
   if (plane.share < opt.min_share || !(rest > 0)) return std::nullopt;
@@ -126,10 +154,12 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   } else if (areas.above < opt.one_side * rest) {
     return std::nullopt;  // the rest on both sides: a flat face through the body
   }
-  // Where the rest meets the plane: the corners the plane's and the other triangles share,
-  // boxed in the plane. None: the plane is a piece of its own (drop_specks' sheets). A box
-  // as large as the plane's own area: a face of a convex body, met by the rest all round
-  // its rim, not a floor under the feet.
+  // Where the rest rises from the plane: the corners the plane's triangles share with
+  // triangles that leave it (a corner past three tolerances: not a noisy floor's own
+  // triangle that missed the plane), boxed in the plane. A box as large as the plane's own
+  // area: a face of a convex body, met by the rest all round its rim, not a floor under
+  // the feet. None: the plane is a piece of its own or joined at its own level; taking it
+  // away takes nothing of the body.
   std::vector<uint8_t> on_vertex(mesh.vertex_count(), 0);
   for (uint32_t t = 0; t < n; ++t)
     if (plane.on_plane[t])
@@ -137,10 +167,10 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   const Vec3 u = plane.normal.unitOrthogonal(), w = plane.normal.cross(u);
   Eigen::AlignedBox2f contact;
   for (uint32_t t = 0; t < n; ++t)
-    if (!plane.on_plane[t])
+    if (!plane.on_plane[t] && rises(mesh.triangles[t]))
       for (uint32_t v : mesh.triangles[t])
         if (on_vertex[v]) contact.extend(Eigen::Vector2f(u.dot(mesh.positions[v]), w.dot(mesh.positions[v])));
-  if (contact.isEmpty() || static_cast<double>(contact.volume()) * opt.min_overhang > areas.on) return std::nullopt;
+  if (!contact.isEmpty() && static_cast<double>(contact.volume()) * opt.min_overhang > areas.on) return std::nullopt;
   return plane;
 }
 

@@ -4,9 +4,10 @@
 // connected piece, so drop_specks cannot take it away, and the largest flat area of the
 // mesh, which turns the up axis (measured: a 60k body on a 3 m floor plate joined at the
 // soles came out upside down, joints 45 % of the diagonal off). This finds the plane that
-// holds a large share of the surface with the rest of the mesh on one side of it and is
-// joined to it in a small region; its triangles are not the body. The soles, on the floor,
-// go with it.
+// holds a large share of the surface with the rest of the mesh on one side of it, rising
+// from it in a small region or nowhere; its triangles are not the body. Soles that lie on
+// the floor go with it. A floor that is a piece of its own is found too (drop_specks
+// would take it as a flat sheet).
 #pragma once
 
 #include "core/mesh.h"
@@ -26,15 +27,15 @@ struct GroundPlaneOptions {
   // a wall, not a flat face through the body's middle.
   float one_side = 0.99f;
   // A triangle is on the plane when its corners lie within this fraction of the mesh's
-  // box diagonal of it (~5 mm for a 2.5 m box, a scanner's noise on a floor) and its normal
-  // within max_angle_deg of the plane's.
+  // box diagonal of it (~5 mm for a 2.5 m box: a scanner's noise on a floor) and its
+  // normal within max_angle_deg of the plane's (a noisy floor meshed at 2 cm with 3 mm of
+  // noise tilts its triangles by ~12 degrees; a foot's side near the sole is steeper).
   float tolerance = 0.002f;
-  float max_angle_deg = 15.0f;
-  // ... and it is fused to the rest, which meets it in a region (the box of the corners
-  // they share, in the plane) under 1 / min_overhang of the plane's area: the soles on a
-  // floor. A plane that is a piece of its own is left to drop_specks (a flat sheet); the
-  // face of a box-like body is met by the rest all round its rim. Default 3: soles boxed
-  // in ~0.1 m^2 on a floor 1 m across (0.8 m^2) pass.
+  float max_angle_deg = 30.0f;
+  // ... and the rest rises from it in a region (the box of the corners they share, in the
+  // plane) under 1 / min_overhang of the plane's area, or nowhere (a floor of its own):
+  // the soles on a floor, not the face of a box-like body, which the rest meets all round
+  // its rim. Default 3: soles boxed in ~0.1 m^2 on a floor 1 m across (0.8 m^2) pass.
   float min_overhang = 3.0f;
   // Candidates are found on at most this many triangles (an even stride through them);
   // the plane's triangles are then collected from all of them.

@@ -57,14 +57,33 @@ TEST(GroundPlane, NoneUnderABodyAloneOrOnACubesFace) {
   EXPECT_FALSE(find_ground_plane(Mesh{}).has_value());
 }
 
-TEST(GroundPlane, NoneThroughTheMiddleOrAsAPieceOfItsOwn) {
+TEST(GroundPlane, NoneThroughTheMiddle) {
   Mesh middle = body_on_floor(false);
   add_box(middle, Vec3(0, 0, -1.8f), Vec3(0.4f, 0.3f, -0.01f));  // the same below the sheet
   EXPECT_FALSE(find_ground_plane(middle).has_value());
+}
+
+TEST(GroundPlane, FloorOfItsOwnIsFoundWithNothingOfTheBody) {
+  // 5 cm under the box: nothing rises from it, and the box's bottom face is off it.
   Mesh apart;
   add_box(apart, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
-  add_floor(apart, -0.05f);  // not joined: drop_specks' flat sheet
-  EXPECT_FALSE(find_ground_plane(apart).has_value());
+  add_floor(apart, -0.05f);
+  const std::optional<GroundPlane> g = find_ground_plane(apart);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(g->triangles, 800u);
+  for (uint32_t t = 0; t < 12; ++t) EXPECT_EQ(g->on_plane[t], 0) << t;
+}
+
+TEST(GroundPlane, NoisyFloorIsFound) {
+  // The floor's heights off by up to 5 mm (a scanner's noise; the tolerance is ~6.7 mm
+  // here), its triangles tilted by up to ~6 degrees: the plane is found level, and the
+  // floor triangles that miss it count for no side.
+  Mesh m = body_on_floor(false);
+  for (uint32_t v = 8; v < 8 + 21 * 21; ++v) m.positions[v].z() = 0.005f * std::sin(37.0f * static_cast<float>(v));
+  const std::optional<GroundPlane> g = find_ground_plane(m);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(g->normal.z(), 1.0f, 1e-3f);
+  EXPECT_GT(g->triangles, 700u);
 }
 
 }  // namespace

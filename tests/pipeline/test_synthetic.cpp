@@ -129,13 +129,14 @@ TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
 }
 
 // A body scan that kept the floor: a grid three statures across (20k triangles), `below`
-// (fraction of stature) under the soles; `fused`: welded to the lowest body vertices by a
-// triangle each, as a scan joins the soles to the floor.
+// (fraction of stature) under the soles, and a wall (a backdrop) a stature behind the
+// body; `fused`: the floor welded to the lowest body vertices by a triangle each, as a scan
+// joins the soles to the floor.
 struct ScanOnAFloor {
   SyntheticBody body;
   ExtractResult plain;  // the body alone
   Mesh scan;
-  uint32_t first_floor_vertex = 0;
+  uint32_t first_floor_vertex = 0;  // the floor's and the wall's vertices follow the body's
   ScanOnAFloor(float below, bool fused) {
     GenOptions gen;
     gen.target_triangles = 20000;
@@ -153,6 +154,7 @@ struct ScanOnAFloor {
     const float side = 3 * H;
     const Vec3 corner = (sole - below * H) * up - 0.5f * side * (a + b);
     first_floor_vertex = test::add_grid(scan, n, [&](float u, float v) { return Vec3(corner + side * (u * a + v * b)); });
+    test::add_grid(scan, 40, [&](float u, float v) { return Vec3(corner + side * (v * b + 0.5f * u * up) + (0.5f * side - H) * a); });
     if (!fused) return;
     for (size_t k = 0; k < 12; ++k) {  // both feet's lowest vertices
       const Vec3 p = body.mesh.positions[lowest[k]] - corner;
@@ -164,15 +166,20 @@ struct ScanOnAFloor {
   }
 };
 
-TEST(Synthetic, FloorLargerThanTheBodyIsIgnored) {
-  // A separate floor 2 cm under the soles, larger than the body: by size alone it was the
-  // body, and extraction failed ("no cross-section between the armpits and the head
-  // top"). It is dropped as a flat sheet: the same joints and labels as without it, its
-  // vertices labelled no part.
+bool warned(const ExtractResult& r, const std::string& what) {
+  return std::any_of(r.warnings.begin(), r.warnings.end(),
+                     [&](const std::string& w) { return w.find(what) != std::string::npos; });
+}
+
+TEST(Synthetic, FloorAndWallLargerThanTheBodyAreIgnored) {
+  // A separate floor 2 cm under the soles and a wall behind, each larger than the body: by
+  // size alone one was the body, and extraction failed ("no cross-section between the
+  // armpits and the head top"). The floor goes as the ground plane, the wall as a flat
+  // sheet: the same joints and labels as without them, their vertices labelled no part.
   const ScanOnAFloor s(0.012f, false);
   const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
-                          [](const std::string& w) { return w.find("flat sheet") != std::string::npos; }));
+  EXPECT_TRUE(warned(r, "ground plane"));
+  EXPECT_TRUE(warned(r, "flat sheet"));
   for (int j = 0; j < kJointCount; ++j)
     EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 1e-4f * s.plain.frame.stature)
         << joint_name(static_cast<Joint>(j));
@@ -190,8 +197,7 @@ TEST(Synthetic, FloorFusedToTheSolesIsIgnored) {
   // under 0.001 %).
   const ScanOnAFloor s(0.0f, true);
   const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
-                          [](const std::string& w) { return w.find("ground plane") != std::string::npos; }));
+  EXPECT_TRUE(warned(r, "ground plane"));
   EXPECT_EQ(r.frame.up, s.plain.frame.up);
   for (int j = 0; j < kJointCount; ++j)
     EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 0.01f * s.plain.frame.stature)
