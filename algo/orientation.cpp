@@ -390,6 +390,86 @@ float mirror_plane_offset(const std::vector<Vec3>& pts, const Vec3& lateral, con
   return f.box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * f.size;
 }
 
+// The points' principal axes (rows, by decreasing spread, unit, right-handed), the
+// variance along each and the points' mean.
+struct PrincipalAxes {
+  Eigen::Matrix3f axes;
+  Vec3 variance;
+  Vec3 mean;
+};
+
+PrincipalAxes principal_axes(const std::vector<Vec3>& pts) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Vec3& p : pts) mean += p.cast<double>();
+  mean /= static_cast<double>(std::max<size_t>(1, pts.size()));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : pts) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending
+  PrincipalAxes out;
+  out.axes.row(0) = eig.eigenvectors().col(2).cast<float>().transpose();
+  out.axes.row(1) = eig.eigenvectors().col(1).cast<float>().transpose();
+  out.axes.row(2) = out.axes.row(0).cross(out.axes.row(1));
+  out.variance = eig.eigenvalues().reverse().cast<float>() / static_cast<float>(std::max<size_t>(1, pts.size()));
+  out.mean = mean.cast<float>();
+  return out;
+}
+
+// The body's axes, with what lies far from its length left out: twice, the principal
+// axes of the three quarters of the points nearest the longest axis' line. A prop or a
+// debris patch beside the body (or a T-pose's arms) leans the plain principal axes (a
+// crumpled sheet beside mh_male's hip, half the body's area: 9 degrees), the trunk and
+// legs do not.
+PrincipalAxes body_axes(const std::vector<Vec3>& pts) {
+  PrincipalAxes pa = principal_axes(pts);
+  std::vector<std::pair<float, size_t>> off(pts.size());
+  std::vector<Vec3> near;
+  for (int pass = 0; pass < 2 && pts.size() >= 16; ++pass) {
+    const Vec3 dir = pa.axes.row(0).transpose();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Vec3 d = pts[i] - pa.mean;
+      off[i] = {(d - d.dot(dir) * dir).squaredNorm(), i};
+    }
+    const size_t keep = pts.size() * 3 / 4;
+    std::nth_element(off.begin(), off.begin() + static_cast<std::ptrdiff_t>(keep), off.end());
+    near.clear();
+    for (size_t k = 0; k < keep; ++k) near.push_back(pts[off[k].second]);
+    pa = principal_axes(near);
+  }
+  return pa;
+}
+
+// A longest axis this much the longest (variance over the next one's) is the body's length;
+// below it (a sphere, a cube, a blob) the axes are a matter of chance and the input's own
+// axes stand. A standing body's trimmed length is 4-10 times its width.
+constexpr float kLengthOverWidth = 1.5f;
+
+// Up for a body whose principal axes are tilted off the input's: detect_up on a copy
+// turned onto those axes (so its axis-aligned slices and extents see the body upright),
+// turned back.
+Vec3 tilted_up(const Mesh& mesh, const LevelSetEngine& engine, const Eigen::Matrix3f& axes,
+               const OrientationOptions& opt, std::string& source) {
+  Mesh turned;
+  turned.triangles = mesh.triangles;
+  turned.positions.resize(mesh.positions.size());
+  tbb::parallel_for(size_t(0), mesh.positions.size(), [&](size_t i) { turned.positions[i] = axes * mesh.positions[i]; });
+  SurfacePoints surface;
+  surface.area = area_samples(turned);
+  surface.voxels = voxel_points(turned, surface.area);
+  const SignedAxis up = detect_up(turned, engine, surface, opt, source);
+  source += ", tilted";
+  return axes.transpose() * up.vector();
+}
+
+// The input axis nearest to a direction.
+SignedAxis nearest_axis(const Vec3& d) {
+  Eigen::Index i;
+  d.cwiseAbs().maxCoeff(&i);
+  return SignedAxis{static_cast<Axis>(i), d[i] >= 0 ? 1 : -1};
+}
+
 }  // namespace
 
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& opt) {
@@ -404,13 +484,20 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   surface.voxels = voxel_points(mesh, surface.area);
   const std::vector<Vec3>& pts = surface.voxels;
   BodyFrame frame;
+  Vec3 up;
   if (opt.up) {
     frame.up = *opt.up;
     frame.up_source = "override";
-  } else {
+    up = frame.up.vector();
+  } else if (const PrincipalAxes body = body_axes(pts);
+             body.variance[0] < kLengthOverWidth * body.variance[1] ||
+             body.axes.row(0).cwiseAbs().maxCoeff() >= std::cos(opt.axis_snap_deg * static_cast<float>(M_PI) / 180.0f)) {
     frame.up = detect_up(mesh, engine, surface, opt, frame.up_source);
+    up = frame.up.vector();
+  } else {
+    up = tilted_up(mesh, engine, body.axes, opt, frame.up_source);
+    frame.up = nearest_axis(up);
   }
-  const Vec3 up = frame.up.vector();
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (const Vec3& p : mesh.positions) lo = std::min(lo, up.dot(p)), hi = std::max(hi, up.dot(p));
   frame.stature = hi - lo;

@@ -27,6 +27,17 @@ struct OrientationOptions {
   // search only needs the gross shape; 40 cells resolve limbs of a body at 2.5 % of its
   // height. Default 40.
   int symmetry_grid = 40;
+  // The up axis is one of the input's axes when the body's length (its longest principal
+  // axis, with the quarter of the surface farthest from it left out) lies within this
+  // many degrees of one; otherwise the input is tilted (a scan in the scanner's own frame)
+  // and up is found on the principal axes, as any direction. Measured 2026-12-13 on
+  // upright bodies: the length leans 0.4-3.6 degrees off up on the seven real models,
+  // 0-11.6 on 240 generated ones (three over 8, which lost 0.2-0.3 % of accuracy when read
+  // as tilted); on the axes' path a body 10 degrees off lost 0.2 %, 15 degrees off 0.8 %,
+  // 20 degrees off did not extract; on the principal axes' path every tilt from 5 to 60
+  // degrees and 14 random rotations of the real models came within 0.1 % of upright.
+  // Default 12.
+  float axis_snap_deg = 12.0f;
 };
 
 struct BodyFrame {
@@ -36,11 +47,11 @@ struct BodyFrame {
   // lowest point at z = 0, so canonical heights are heights above the floor.
   Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();
   Vec3 origin = Vec3::Zero();
-  SignedAxis up;          // the input axis closest to up
+  SignedAxis up;          // the input axis closest to up (rotation.row(2) is up itself)
   Vec3 forward;           // input coordinates, unit
   Vec3 left;              // anatomical left, input coordinates, unit (= up x forward)
   float stature = 0.0f;   // extent along up, input units
-  std::string up_source;       // "override", "geometry", "file"
+  std::string up_source;       // "override", "geometry", "file"; ", tilted" appended off-axis
   std::string forward_source;  // "override", "feet"
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }

@@ -56,14 +56,16 @@ struct RigInput {
   std::span<const uint8_t> vertex_part;    // Part per vertex; kNoPart allowed; empty = all kNoPart
   std::vector<std::vector<Vec3>> curve_skeleton;  // polylines, for the preview only
   SignedAxis up;                           // the body's up axis in the input frame
+  std::optional<Vec3> up_direction;        // up itself where the input is tilted off its axes
   Vec3 forward = Vec3::UnitZ();            // the facing direction in the input frame
   std::optional<SignedAxis> declared_up;   // what the input file declared (Collada/glTF), if any
   std::optional<double> unit_meters;       // metres per input unit, if known
   std::string unit_name;                   // the input's unit name ("meter", "decimeter"), if known
 };
 
-// Orthonormal body axes in input coordinates: up (the body's up axis), forward (the given
-// facing direction made orthogonal to up) and left = up x forward (the anatomical left).
+// Orthonormal body axes in input coordinates: up (up_direction, else the body's up axis),
+// forward (the given facing direction made orthogonal to up) and left = up x forward (the
+// anatomical left).
 struct RigAxes {
   Vec3 up, forward, left;
 };

@@ -137,6 +137,7 @@ void write_outputs(const std::string& out_dir, const Mesh& mesh, const ExtractRe
     rig.vertex_part = r.segmentation.vertex_part;
     rig.curve_skeleton = r.skeleton_polylines();
     rig.up = r.frame.up;
+    rig.up_direction = Vec3(r.frame.rotation.row(2).transpose());
     rig.forward = r.frame.forward;
     rig.declared_up = mesh.meta.declared_up;
     rig.unit_meters = mesh.meta.unit_meters;

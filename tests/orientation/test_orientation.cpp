@@ -89,8 +89,13 @@ void expect_proper_frame(const BodyFrame& f) {
   EXPECT_NEAR(f.rotation.determinant(), 1.0f, 1e-5f);
   EXPECT_TRUE(f.rotation.row(0).transpose().isApprox(-f.left, 1e-5f));
   EXPECT_TRUE(f.rotation.row(1).transpose().isApprox(f.forward, 1e-5f));
-  EXPECT_TRUE(f.rotation.row(2).transpose().isApprox(f.up.vector(), 1e-5f));
-  EXPECT_TRUE(f.left.isApprox(f.up.vector().cross(f.forward), 1e-5f));
+  const Vec3 up = f.rotation.row(2).transpose();
+  EXPECT_TRUE(f.left.isApprox(up.cross(f.forward), 1e-5f));
+  // frame.up: the input axis nearest to up (up itself unless the input is tilted).
+  Eigen::Index nearest;
+  up.cwiseAbs().maxCoeff(&nearest);
+  EXPECT_EQ(f.up, (SignedAxis{static_cast<Axis>(nearest), up[nearest] > 0 ? 1 : -1}));
+  if (f.up_source.find("tilted") == std::string::npos) EXPECT_TRUE(up.isApprox(f.up.vector(), 1e-5f));
 }
 
 float degrees_between(const Vec3& a, const Vec3& b) {
@@ -167,6 +172,44 @@ INSTANTIATE_TEST_SUITE_P(RealModels, Yaw, ::testing::Combine(::testing::Range(0,
                          [](const auto& info) {
                            return std::string(kModels[std::get<0>(info.param)].name) + "_" +
                                   std::to_string(static_cast<int>(std::get<1>(info.param)));
+                         });
+
+// Tilted and turned any way (a scan in its scanner's frame): up is found as a direction,
+// on the body's principal axes, with forward and left.
+class Tilted : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+// Rotations that take every model's up well off the coordinate axes (checked below).
+Eigen::Matrix3f tilt(int i) {
+  const std::pair<float, Vec3> turns[] = {{25, Vec3(1, 0, 0.4f)}, {35, Vec3(1, 0.2f, 0.7f)},
+                                          {120, Vec3(0.6f, -0.8f, 0.3f)}, {200, Vec3(0.3f, 1, -0.5f)}};
+  const auto& [degrees, axis] = turns[i];
+  return Eigen::AngleAxisf(degrees * static_cast<float>(M_PI) / 180, axis.normalized()).toRotationMatrix();
+}
+
+TEST_P(Tilted, UpForwardAndLeftAsAnyDirection) {
+  const auto [model_index, tilt_index] = GetParam();
+  const Model& model = kModels[model_index];
+  const Mesh* original = load(model);
+  if (!original) GTEST_SKIP() << model_path(model) << " not found";
+  const Eigen::Matrix3f rot = tilt(tilt_index);
+  const Vec3 up = rot * model.up;
+  ASSERT_LT(up.cwiseAbs().maxCoeff(), std::cos(20 * static_cast<float>(M_PI) / 180)) << "not tilted enough";
+  const Mesh mesh = transformed(*original, rot, model.to_m, Vec3(0.3f, 0.2f, -0.1f));
+  const BodyFrame f = find_body_frame(mesh, tbb_engine());
+  expect_proper_frame(f);
+  EXPECT_NE(f.up_source.find("tilted"), std::string::npos) << f.up_source;
+  // The body's length leans a few degrees off up (0.4-3.6 on the real models).
+  EXPECT_LT(degrees_between(f.rotation.row(2).transpose(), up), 5.0f);
+  EXPECT_LT(degrees_between(f.forward, rot * model.forward), 8.0f);
+  EXPECT_LT(degrees_between(f.left, rot * model.left), 8.0f);
+  const float height = model.to_m * extent_along(*original, model.up);
+  EXPECT_NEAR(f.stature, height, 0.02f * height);
+}
+
+INSTANTIATE_TEST_SUITE_P(RealModels, Tilted, ::testing::Combine(::testing::Range(0, 3), ::testing::Range(0, 4)),
+                         [](const auto& info) {
+                           return std::string(kModels[std::get<0>(info.param)].name) + "_tilt" +
+                                  std::to_string(std::get<1>(info.param));
                          });
 
 TEST(Overrides, UpAndForwardAreHonoured) {
