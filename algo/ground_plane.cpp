@@ -112,8 +112,8 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   auto lies_on = [&](const Tri& tri, const Face& f) {
     return facing(f) && std::all_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) <= tolerance; });
   };
-  // The sample's share on the plane, within a fifth of the limit: no plane (the common
-  // case, a body alone, ends here, before the pass over every triangle).
+  // The sample's share on the plane under four fifths of min_share (a margin for the
+  // sample): no plane. A body alone ends here, before the pass over every triangle.
   double sampled_on = 0;
   for (const auto& [t, f] : sample)
     if (lies_on(mesh.triangles[t], f)) sampled_on += f.area;

@@ -443,7 +443,8 @@ PrincipalAxes body_axes(const std::vector<Vec3>& pts) {
 
 // A longest axis this much the longest (variance over the next one's) is the body's length;
 // below it (a sphere, a cube, a blob) the axes are a matter of chance and the input's own
-// axes stand. A standing body's trimmed length is 4-10 times its width.
+// axes stand. A standing body's trimmed length: 5-32 times (the variance) its width, on
+// the seven real models and 240 generated bodies (2026-12-13).
 constexpr float kLengthOverWidth = 1.5f;
 
 // Up for a body whose principal axes are tilted off the input's: detect_up on a copy
