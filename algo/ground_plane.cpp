@@ -37,12 +37,14 @@ Vec3 canonical_sign(const Vec3& n) {
   return n[largest] >= 0 ? n : Vec3(-n);
 }
 
-// Area sums of the full pass: all, on the plane, rising above and below it.
+// Sums of the full pass: area in all and on the plane, how far the rest reaches above
+// and below it.
 struct Areas {
-  double all = 0, on = 0, above = 0, below = 0;
-  uint32_t triangles = 0;  // on the plane
+  double all = 0, on = 0;
+  float above = 0, below = 0;  // the farthest corner of a triangle rising off the plane
+  uint32_t triangles = 0;      // on the plane
   Areas operator+(const Areas& o) const {
-    return {all + o.all, on + o.on, above + o.above, below + o.below, triangles + o.triangles};
+    return {all + o.all, on + o.on, std::max(above, o.above), std::max(below, o.below), triangles + o.triangles};
   }
 };
 
@@ -120,8 +122,8 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   if (sampled_on < 0.8 * static_cast<double>(opt.min_share) * sampled) return std::nullopt;
 
   // Every triangle: on the plane (either winding); rising off it (a corner past three
-  // tolerances), on the side its centroid is on; or neither, near the plane (a noisy
-  // floor's own triangles that missed it), which counts for no side.
+  // tolerances), as far as its farthest corner on either side; or neither, near the plane
+  // (a noisy floor's own triangles that missed it), which counts for no side.
   plane.on_plane.assign(n, 0);
   auto rises = [&](const Tri& tri) {
     return std::any_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) > 3 * tolerance; });
@@ -138,7 +140,7 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
             acc.on += f.area;
             ++acc.triangles;
           } else if (rises(tri)) {
-            (plane.normal.dot(f.centroid) > plane.offset ? acc.above : acc.below) += f.area;
+            for (uint32_t v : tri) acc.above = std::max(acc.above, height(v)), acc.below = std::max(acc.below, -height(v));
           }
         }
         return acc;
@@ -146,17 +148,20 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
       std::plus<Areas>());
   plane.share = areas.all > 0 ? areas.on / areas.all : 0;
   plane.triangles = areas.triangles;
-  const double rest = areas.above + areas.below;
-  if (plane.share < opt.min_share || !(rest > 0)) return std::nullopt;
-  if (areas.below >= opt.one_side * rest) {
+  if (plane.share < opt.min_share || !(std::max(areas.above, areas.below) > 0)) return std::nullopt;
+  // The body's side: the one the rest reaches far into. What reaches a little way into the
+  // other (a platform's box under the plane of its top) is not the body.
+  if (areas.below > areas.above) {
     plane.normal = -plane.normal;
     plane.offset = -plane.offset;
-  } else if (areas.above < opt.one_side * rest) {
-    return std::nullopt;  // the rest on both sides: a flat face through the body
   }
-  // Where the rest rises from the plane: the corners the plane's triangles share with
-  // triangles that leave it (a corner past three tolerances: not a noisy floor's own
-  // triangle that missed the plane), boxed in the plane. A box as large as the plane's own
+  plane.beneath = std::min(areas.above, areas.below);
+  if (plane.beneath * opt.min_height_ratio > std::max(areas.above, areas.below))
+    return std::nullopt;  // the rest far on both sides: a flat face through the body
+  plane.tolerance = tolerance;
+  // Where the rest rises from the plane on the body's side: the corners the plane's
+  // triangles share with triangles that leave it that way (a corner past three
+  // tolerances: not a noisy floor's own triangle that missed the plane), boxed in it. A box as large as the plane's own
   // area: a face of a convex body, met by the rest all round its rim, not a floor under
   // the feet. None: the plane is a piece of its own or joined at its own level; taking it
   // away takes nothing of the body.
@@ -166,8 +171,11 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
       for (uint32_t v : mesh.triangles[t]) on_vertex[v] = 1;
   const Vec3 u = plane.normal.unitOrthogonal(), w = plane.normal.cross(u);
   Eigen::AlignedBox2f contact;
+  auto rises_above = [&](const Tri& tri) {
+    return std::any_of(tri.begin(), tri.end(), [&](uint32_t v) { return height(v) > 3 * tolerance; });
+  };
   for (uint32_t t = 0; t < n; ++t)
-    if (!plane.on_plane[t] && rises(mesh.triangles[t]))
+    if (!plane.on_plane[t] && rises_above(mesh.triangles[t]))
       for (uint32_t v : mesh.triangles[t])
         if (on_vertex[v]) contact.extend(Eigen::Vector2f(u.dot(mesh.positions[v]), w.dot(mesh.positions[v])));
   if (!contact.isEmpty() && static_cast<double>(contact.volume()) * opt.min_overhang > areas.on) return std::nullopt;

@@ -4,9 +4,10 @@
 // connected piece, so drop_specks cannot take it away, and the largest flat area of the
 // mesh, which turns the up axis (measured: a 60k body on a 3 m floor plate joined at the
 // soles came out upside down, joints 45 % of the diagonal off). This finds the plane that
-// holds a large share of the surface with the rest of the mesh on one side of it, rising
-// from it in a small region or nowhere; its triangles are not the body. Soles that lie on
-// the floor go with it. A floor that is a piece of its own is found too (drop_specks
+// holds a large share of the surface with the rest of the mesh reaching far off it on one
+// side only, rising from it in a small region or nowhere; its triangles are not the body,
+// nor are pieces wholly beneath it (the box of a platform whose top it is). Soles that lie
+// on the floor go with it. A floor that is a piece of its own is found too (drop_specks
 // would take it as a flat sheet).
 #pragma once
 
@@ -21,11 +22,13 @@ namespace bodyskel {
 struct GroundPlaneOptions {
   // The plane's triangles hold at least this share of the mesh's area. Default 0.15: a
   // floor patch 1 m across under a standing body holds ~30 % of the area; the flat soles
-  // of a body alone hold ~3 %.
+  // of a body alone hold ~3 %. Above 1: never a ground plane.
   float min_share = 0.15f;
-  // ... and the rest at least this share of its area on one side of the plane: a floor or
-  // a wall, not a flat face through the body's middle.
-  float one_side = 0.99f;
+  // ... and the rest reaching at least this many times farther off it on one side (the
+  // body's) than on the other: a floor or a wall, or a platform's top with its box a
+  // little way beneath, not a flat face through the body's middle. Default 3: a body
+  // 1.8 m tall on a box 0.15 m deep passes.
+  float min_height_ratio = 3.0f;
   // A triangle is on the plane when its corners lie within this fraction of the mesh's
   // box diagonal of it (~5 mm for a 2.5 m box: a scanner's noise on a floor) and its
   // normal within max_angle_deg of the plane's (a noisy floor meshed at 2 cm with 3 mm of
@@ -45,9 +48,13 @@ struct GroundPlaneOptions {
 struct GroundPlane {
   Vec3 normal = Vec3::UnitY();   // unit, pointing to the side the body is on
   float offset = 0;              // the plane: dot(normal, p) = offset
+  float tolerance = 0;           // GroundPlaneOptions::tolerance, in the mesh's units
+  float beneath = 0;             // how far the rest reaches on the other side (a platform's box)
   std::vector<uint8_t> on_plane;  // per triangle: 1 when it lies on the plane
   uint32_t triangles = 0;         // count of on_plane
   double share = 0;               // of the mesh's area
+  // Whether p is on the plane or beyond it, away from the body.
+  bool beneath_or_on(const Vec3& p) const { return normal.dot(p) - offset <= tolerance; }
 };
 
 // The ground plane, if the mesh has one. TBB-parallel over the triangles.

@@ -83,9 +83,16 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
   std::vector<uint8_t> sheet = flat_pieces(mesh, comps, opt.flat_ratio);
   if (std::all_of(sheet.begin(), sheet.end(), [](uint8_t s) { return s != 0; })) std::fill(sheet.begin(), sheet.end(), 0);
+  // Pieces wholly on or beneath the ground plane (a platform's box) go with it.
+  std::vector<uint8_t> beneath(comps.count, ground ? 1 : 0);
+  if (ground)
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+      if (!ground->beneath_or_on(mesh.positions[v])) beneath[comps.vertex_component[v]] = 0;
+  auto excluded = [&](uint32_t c) { return sheet[c] || beneath[c]; };
   uint32_t largest = UINT32_MAX;
   for (uint32_t c = 0; c < comps.count; ++c)
-    if (!sheet[c] && (largest == UINT32_MAX || box[c].diagonal() > box[largest].diagonal())) largest = c;
+    if (!excluded(c) && (largest == UINT32_MAX || box[c].diagonal() > box[largest].diagonal())) largest = c;
+  if (largest == UINT32_MAX) return out;  // nothing but sheets beneath a plane: no body to keep
   const float piece_size = opt.relative_size * box[largest].diagonal();
   Aabb body = box[largest];
   std::vector<uint8_t> in_body(comps.count, 0);
@@ -93,21 +100,24 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
   for (bool grew = true; grew;) {
     grew = false;
     for (uint32_t c = 0; c < comps.count; ++c)
-      if (!in_body[c] && !sheet[c] && box[c].diagonal() >= piece_size && body.overlaps(box[c])) {
+      if (!in_body[c] && !excluded(c) && box[c].diagonal() >= piece_size && body.overlaps(box[c])) {
         body.extend(box[c].lo), body.extend(box[c].hi);
         in_body[c] = grew = true;
       }
   }
-  // Dropped for being flat (counted as sheets) only where their size would keep them.
+  // Dropped for being flat (counted as sheets) or beneath the ground only where their
+  // size would keep them.
   std::vector<uint8_t> keep(comps.count);
   for (uint32_t c = 0; c < comps.count; ++c) {
     const bool large = box[c].diagonal() >= opt.relative_size * body.diagonal();
-    keep[c] = large && !sheet[c];
-    sheet[c] = large && sheet[c];
+    keep[c] = large && !excluded(c);
+    beneath[c] = large && beneath[c];
+    sheet[c] = large && sheet[c] && !beneath[c];
   }
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
   if (!out.dropped_any()) return out;
   out.dropped_sheets = static_cast<uint32_t>(std::count(sheet.begin(), sheet.end(), 1));
+  out.dropped_beneath = static_cast<uint32_t>(std::count(beneath.begin(), beneath.end(), 1));
   out.mesh.meta = mesh.meta;
   std::vector<uint32_t> index(mesh.vertex_count(), UINT32_MAX);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -115,6 +125,7 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
     if (!keep[c]) {
       ++out.dropped_vertices;
       out.dropped_sheet_vertices += sheet[c];
+      out.dropped_beneath_vertices += beneath[c];
       continue;
     }
     index[v] = static_cast<uint32_t>(out.input_vertex.size());

@@ -38,10 +38,12 @@ struct BodyPieces {
   std::vector<uint32_t> input_vertex;
   uint32_t ground_triangles = 0;  // on the ground plane, dropped
   uint32_t ground_vertices = 0;   // only on those triangles, dropped
-  uint32_t dropped_pieces = 0;    // specks and sheets, of what the ground left
+  uint32_t dropped_pieces = 0;    // specks, sheets and pieces beneath, of what the ground left
   uint32_t dropped_vertices = 0;  // theirs
   uint32_t dropped_sheets = 0;    // of dropped_pieces, the flat sheets
   uint32_t dropped_sheet_vertices = 0;
+  uint32_t dropped_beneath = 0;   // of dropped_pieces, those wholly beneath the ground plane
+  uint32_t dropped_beneath_vertices = 0;
   bool dropped_any() const { return ground_triangles > 0 || dropped_pieces > 0; }
 };
 

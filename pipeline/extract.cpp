@@ -56,13 +56,18 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   if (pieces.ground_triangles)
     r.warnings.push_back("a ground plane (" + std::to_string(pieces.ground_triangles) +
                          " triangles: a floor or a wall the scan kept) ignored as not the body");
+  if (pieces.dropped_beneath)
+    r.warnings.push_back(std::to_string(pieces.dropped_beneath) + " piece(s) beneath the ground plane (" +
+                         std::to_string(pieces.dropped_beneath_vertices) +
+                         " vertices: a platform under the feet) ignored as not the body");
   if (pieces.dropped_sheets)
     r.warnings.push_back(std::to_string(pieces.dropped_sheets) + " flat sheet(s) (" +
                          std::to_string(pieces.dropped_sheet_vertices) +
                          " vertices: a floor, a wall or a card) ignored as not the body");
-  if (const uint32_t specks = pieces.dropped_pieces - pieces.dropped_sheets)
+  if (const uint32_t specks = pieces.dropped_pieces - pieces.dropped_sheets - pieces.dropped_beneath)
     r.warnings.push_back(std::to_string(specks) + " small floating piece(s) (" +
-                         std::to_string(pieces.dropped_vertices - pieces.dropped_sheet_vertices) +
+                         std::to_string(pieces.dropped_vertices - pieces.dropped_sheet_vertices -
+                                        pieces.dropped_beneath_vertices) +
                          " vertices) ignored as specks");
   r.frame = find_body_frame(body, engine, opt.orientation);
   const Mesh canonical = canonical_copy(body, r.frame);

@@ -207,6 +207,28 @@ TEST(Synthetic, FloorFusedToTheSolesIsIgnored) {
     ASSERT_EQ(r.segmentation.vertex_part[v], kNoPart) << v;
 }
 
+TEST(Synthetic, PlatformUnderTheFeetIsIgnored) {
+  // Standing on a box a stature across and a tenth deep (a scanning booth's platform, not
+  // a flat sheet): the box's top was read as the floor, one region, so this body did not
+  // extract (a T-pose came out 24 % off, left and right swapped). Its top is the ground
+  // plane now, the rest of the box beneath it: the joints as without it.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(random_body_params(5, RandomBodyOptions{.pose = Pose::A}), gen);
+  ASSERT_EQ(body.up, (SignedAxis{Axis::Y, 1}));
+  const ExtractResult plain = extract_skeleton(body.mesh, test::tbb_engine());
+  const float H = plain.frame.stature;
+  const Aabb box = bounds(body.mesh);
+  Mesh scan = body.mesh;
+  const Vec3 c = box.center();
+  test::add_box(scan, Vec3(c.x() - 0.5f * H, box.lo.y() - 0.1f * H, c.z() - 0.5f * H),
+                Vec3(c.x() + 0.5f * H, box.lo.y(), c.z() + 0.5f * H));
+  const ExtractResult r = extract_skeleton(scan, test::tbb_engine());
+  EXPECT_TRUE(warned(r, "beneath the ground plane"));
+  for (int j = 0; j < kJointCount; ++j)
+    EXPECT_LT((r.joints.position[j] - plain.joints.position[j]).norm(), 0.01f * H) << joint_name(static_cast<Joint>(j));
+}
+
 TEST(Synthetic, TiltedScanGivesTheUprightJoints) {
   // A scan in its scanner's frame, tilted 35 and 120 degrees: up is found as a direction
   // (orientation's principal axes), and the joints are the upright body's, turned.

@@ -55,7 +55,10 @@ TEST(Specks, NothingToDropLeavesTheMeshUncopied) {
 TEST(Specks, FlatSheetsAreNeverTheBodyWhateverTheirSize) {
   // A floor 4 m across under a 1.8 m body (larger than it: by size alone it would be the
   // body) and a thin slab (a platform 2 cm thick) are sheets; a curved sheet (a cape's
-  // shell, half a cylinder) is not.
+  // shell, half a cylinder) is not. The ground plane is off here (it would take the floor
+  // and the slab beneath it first: PlatformBeneathTheGroundGoesWithIt).
+  SpeckOptions sheets;
+  sheets.ground.min_share = 2;
   Mesh m;
   add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
   add_grid(m, 8, [](float u, float v) { return Vec3(4 * u - 2, 4 * v - 2, -0.01f); });
@@ -64,16 +67,35 @@ TEST(Specks, FlatSheetsAreNeverTheBodyWhateverTheirSize) {
     const float a = static_cast<float>(M_PI) * u;
     return Vec3(0.2f + 0.3f * std::cos(a), 0.15f - 0.3f * std::sin(a), 0.6f + v);
   });
-  const BodyPieces p = drop_specks(m);
+  const BodyPieces p = drop_specks(m, sheets);
   EXPECT_EQ(p.dropped_pieces, 2u);
   EXPECT_EQ(p.dropped_sheets, 2u);
   EXPECT_EQ(p.dropped_sheet_vertices, 81u + 8u);
   EXPECT_EQ(p.dropped_vertices, p.dropped_sheet_vertices);
   ASSERT_EQ(p.mesh.vertex_count(), 8u + 81u);  // the body and the cape
   EXPECT_EQ(p.input_vertex[8], 8u + 81u + 8u);  // the cape's first vertex, after both sheets
-  SpeckOptions lax;
+  SpeckOptions lax = sheets;
   lax.flat_ratio = 0;  // no sheets: the floor, now the largest piece, keeps everything
   EXPECT_EQ(drop_specks(m, lax).dropped_pieces, 0u);
+}
+
+TEST(Specks, PlatformBeneathTheGroundGoesWithIt) {
+  // A body standing on a box 1.2 m across and 0.15 m deep: the box's top is the ground
+  // plane (with the body's bottom face on it), the rest of the box lies wholly beneath.
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_box(m, Vec3(-0.4f, -0.45f, -0.15f), Vec3(0.8f, 0.75f, 0));
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.ground_triangles, 4u);  // the platform's top and the body's bottom face
+  EXPECT_EQ(p.dropped_beneath, 1u);
+  EXPECT_EQ(p.dropped_beneath_vertices, 8u);
+  EXPECT_EQ(p.dropped_sheets, 0u);
+  ASSERT_EQ(p.mesh.vertex_count(), 8u);  // the body's corners, its bottom ones on its sides
+  for (uint32_t v = 0; v < 8; ++v) {
+    EXPECT_LT(p.input_vertex[v], 8u) << v;
+    EXPECT_EQ(p.mesh.positions[v], m.positions[p.input_vertex[v]]) << v;
+  }
+  EXPECT_EQ(p.mesh.triangle_count(), 10u);
 }
 
 TEST(Specks, OnlySheetsMeansNoneIsDropped) {
