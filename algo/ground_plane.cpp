@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -48,68 +49,51 @@ struct Areas {
   }
 };
 
-}  // namespace
+// The sampled triangles (sequential: at most GroundPlaneOptions::sample), normals with
+// canonical_sign.
+using Sample = std::vector<std::pair<uint32_t, Face>>;
 
-std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlaneOptions& opt) {
-  const uint32_t n = mesh.triangle_count();
-  const float diagonal = n ? bounds(mesh).diagonal() : 0.0f;
-  if (!(diagonal > 0) || !std::isfinite(diagonal)) return std::nullopt;
-  const float tolerance = opt.tolerance * diagonal;
+// The plane through a candidate, fitted: twice, the least-squares plane (area-weighted,
+// through their corners: a coarse floor of two triangles has only two centroids) of the
+// sampled triangles facing it within `min_cos` and within three tolerances of it.
+// Averaged normals tilt a plane by tenths of a degree (a noisy floor's normals cut by
+// their cell), which at 2 m from the middle of a floor is already more than the tolerance.
+void fit_plane(const Mesh& mesh, const Sample& sample, float min_cos, float tolerance, Vec3& normal, float& offset) {
+  for (int pass = 0; pass < 2; ++pass) {
+    auto near = [&](const Face& f) {
+      return std::abs(f.normal.dot(normal)) >= min_cos && std::abs(normal.dot(f.centroid) - offset) <= 3 * tolerance;
+    };
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double weight = 0;
+    for (const auto& [t, f] : sample)
+      if (near(f))
+        for (uint32_t v : mesh.triangles[t]) mean += f.area * mesh.positions[v].cast<double>(), weight += f.area;
+    if (!(weight > 0)) return;
+    mean /= weight;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& [t, f] : sample)
+      if (near(f))
+        for (uint32_t v : mesh.triangles[t]) {
+          const Eigen::Vector3d d = mesh.positions[v].cast<double>() - mean;
+          cov += f.area * d * d.transpose();
+        }
+    Vec3 fitted = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0).cast<float>();
+    if (!fitted.allFinite()) return;
+    if (fitted.dot(normal) < 0) fitted = -fitted;
+    normal = fitted;
+    offset = static_cast<float>(normal.cast<double>().dot(mean));
+  }
+}
 
-  // The candidate, from at most `sample` triangles (sequential): first the direction, the
-  // cell of normals (components rounded at 1/4, ~14 degrees) holding the most area, and
-  // its area-weighted mean normal; then, over the triangles within max_angle_deg of that,
-  // the offset bin (four tolerances wide) holding the most area with its neighbours. In
-  // two steps since a noisy floor's own normals scatter its offsets far from the origin.
-  const uint32_t stride = std::max<uint32_t>(1, n / std::max<uint32_t>(opt.sample, 1));
-  std::vector<std::pair<uint32_t, Face>> sample;  // triangle, its face with canonical_sign
-  sample.reserve(n / stride + 1);
-  for (uint32_t t = 0; t < n; t += stride)
-    if (Face f = face(mesh, t); f.area > 0) {
-      f.normal = canonical_sign(f.normal);
-      sample.emplace_back(t, f);
-    }
-  auto direction_cell = [](const Vec3& normal) {
-    uint32_t key = 0;
-    for (int i = 0; i < 3; ++i) key = key << 4 | static_cast<uint32_t>(std::lround(normal[i] * 4.0f) + 4);
-    return key;
-  };
-  std::unordered_map<uint32_t, double> directions;
-  double sampled = 0;
-  for (const auto& [t, f] : sample) directions[direction_cell(f.normal)] += f.area, sampled += f.area;
-  if (!(sampled > 0)) return std::nullopt;
-  const uint32_t direction = std::max_element(directions.begin(), directions.end(), [](const auto& a, const auto& b) {
-                               return a.second < b.second;
-                             })->first;
-  Vec3 normal_sum = Vec3::Zero();
-  for (const auto& [t, f] : sample)
-    if (direction_cell(f.normal) == direction) normal_sum += f.area * f.normal;
-  GroundPlane plane;
-  plane.normal = normal_sum.normalized();
-  if (!plane.normal.allFinite()) return std::nullopt;
+// The candidate plane (normal, offset), fitted, if it is the ground (the header's tests).
+std::optional<GroundPlane> ground_at(const Mesh& mesh, const Sample& sample, double sampled, Vec3 normal, float offset,
+                                     float tolerance, const GroundPlaneOptions& opt) {
   const float min_cos = std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  fit_plane(mesh, sample, min_cos, tolerance, normal, offset);
+  GroundPlane plane;
+  plane.normal = normal;
+  plane.offset = offset;
   auto facing = [&](const Face& f) { return std::abs(f.normal.dot(plane.normal)) >= min_cos; };
-  const double bin_width = 4.0 * static_cast<double>(tolerance);
-  auto bin_of = [&](const Face& f) { return static_cast<int64_t>(std::floor(plane.normal.dot(f.centroid) / bin_width)); };
-  std::unordered_map<int64_t, double> offsets;
-  for (const auto& [t, f] : sample)
-    if (facing(f)) offsets[bin_of(f)] += f.area;
-  auto around = [&](int64_t bin) {
-    double area = 0;
-    for (int64_t b = bin - 1; b <= bin + 1; ++b)
-      if (auto it = offsets.find(b); it != offsets.end()) area += it->second;
-    return area;
-  };
-  int64_t best = 0;
-  double best_area = 0;
-  for (const auto& [bin, area] : offsets)
-    if (const double a = around(bin); a > best_area) best_area = a, best = bin;
-  double offset_sum = 0, weight = 0;
-  for (const auto& [t, f] : sample)
-    if (facing(f) && std::abs(bin_of(f) - best) <= 1) offset_sum += f.area * plane.normal.dot(f.centroid), weight += f.area;
-  if (!(weight > 0)) return std::nullopt;
-  plane.offset = static_cast<float>(offset_sum / weight);
-
   auto height = [&](uint32_t v) { return plane.normal.dot(mesh.positions[v]) - plane.offset; };
   auto lies_on = [&](const Tri& tri, const Face& f) {
     return facing(f) && std::all_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) <= tolerance; });
@@ -124,6 +108,7 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   // Every triangle: on the plane (either winding); rising off it (a corner past three
   // tolerances), as far as its farthest corner on either side; or neither, near the plane
   // (a noisy floor's own triangles that missed it), which counts for no side.
+  const uint32_t n = mesh.triangle_count();
   plane.on_plane.assign(n, 0);
   auto rises = [&](const Tri& tri) {
     return std::any_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) > 3 * tolerance; });
@@ -161,25 +146,98 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   plane.tolerance = tolerance;
   // Where the rest rises from the plane on the body's side: the corners the plane's
   // triangles share with triangles that leave it that way (a corner past three
-  // tolerances: not a noisy floor's own triangle that missed the plane), boxed in it. A box as large as the plane's own
-  // area: a face of a convex body, met by the rest all round its rim, not a floor under
-  // the feet. None: the plane is a piece of its own or joined at its own level; taking it
-  // away takes nothing of the body.
+  // tolerances: not a noisy floor's own triangle that missed the plane), boxed in it. A
+  // box as large as the plane's own area: a face of a convex body, met by the rest all
+  // round its rim, not a floor under the feet. None: the plane is a piece of its own or
+  // joined at its own level; taking it away takes nothing of the body.
   std::vector<uint8_t> on_vertex(mesh.vertex_count(), 0);
   for (uint32_t t = 0; t < n; ++t)
     if (plane.on_plane[t])
       for (uint32_t v : mesh.triangles[t]) on_vertex[v] = 1;
   const Vec3 u = plane.normal.unitOrthogonal(), w = plane.normal.cross(u);
-  Eigen::AlignedBox2f contact;
   auto rises_above = [&](const Tri& tri) {
     return std::any_of(tri.begin(), tri.end(), [&](uint32_t v) { return height(v) > 3 * tolerance; });
   };
+  Eigen::AlignedBox2f contact;
   for (uint32_t t = 0; t < n; ++t)
     if (!plane.on_plane[t] && rises_above(mesh.triangles[t]))
       for (uint32_t v : mesh.triangles[t])
         if (on_vertex[v]) contact.extend(Eigen::Vector2f(u.dot(mesh.positions[v]), w.dot(mesh.positions[v])));
   if (!contact.isEmpty() && static_cast<double>(contact.volume()) * opt.min_overhang > areas.on) return std::nullopt;
   return plane;
+}
+
+}  // namespace
+
+std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlaneOptions& opt) {
+  const uint32_t n = mesh.triangle_count();
+  const float diagonal = n ? bounds(mesh).diagonal() : 0.0f;
+  if (!(diagonal > 0) || !std::isfinite(diagonal)) return std::nullopt;
+  const float tolerance = opt.tolerance * diagonal;
+
+  // Candidates: first the direction, the cell of normals (components rounded at 1/4, ~14
+  // degrees) holding the most sampled area, and its area-weighted mean normal; then, over
+  // the triangles within max_angle_deg of that, the offset bins (four tolerances wide)
+  // holding the most area with their neighbours: two, since a platform's top and bottom
+  // face the same way and hold the same area. In two steps since a noisy floor's own
+  // normals scatter its offsets far from the origin.
+  const uint32_t stride = std::max<uint32_t>(1, n / std::max<uint32_t>(opt.sample, 1));
+  Sample sample;
+  sample.reserve(n / stride + 1);
+  for (uint32_t t = 0; t < n; t += stride)
+    if (Face f = face(mesh, t); f.area > 0) {
+      f.normal = canonical_sign(f.normal);
+      sample.emplace_back(t, f);
+    }
+  auto direction_cell = [](const Vec3& normal) {
+    uint32_t key = 0;
+    for (int i = 0; i < 3; ++i) key = key << 4 | static_cast<uint32_t>(std::lround(normal[i] * 4.0f) + 4);
+    return key;
+  };
+  std::unordered_map<uint32_t, double> directions;
+  double sampled = 0;
+  for (const auto& [t, f] : sample) directions[direction_cell(f.normal)] += f.area, sampled += f.area;
+  if (!(sampled > 0)) return std::nullopt;
+  const uint32_t direction = std::max_element(directions.begin(), directions.end(), [](const auto& a, const auto& b) {
+                               return a.second < b.second;
+                             })->first;
+  Vec3 normal_sum = Vec3::Zero();
+  for (const auto& [t, f] : sample)
+    if (direction_cell(f.normal) == direction) normal_sum += f.area * f.normal;
+  const Vec3 normal = normal_sum.normalized();
+  if (!normal.allFinite()) return std::nullopt;
+  const float min_cos = std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  const double bin_width = 4.0 * static_cast<double>(tolerance);
+  std::unordered_map<int64_t, double> offsets;
+  std::unordered_map<int64_t, std::pair<double, double>> offset_sums;  // area, area x offset
+  for (const auto& [t, f] : sample)
+    if (std::abs(f.normal.dot(normal)) >= min_cos) {
+      const double d = normal.dot(f.centroid);
+      const int64_t bin = static_cast<int64_t>(std::floor(d / bin_width));
+      offsets[bin] += f.area;
+      offset_sums[bin].first += f.area, offset_sums[bin].second += f.area * d;
+    }
+  std::vector<std::pair<double, int64_t>> ranked;  // area of a bin with its neighbours
+  for (const auto& [bin, area] : offsets) {
+    double around = 0;
+    for (int64_t b = bin - 1; b <= bin + 1; ++b)
+      if (auto it = offsets.find(b); it != offsets.end()) around += it->second;
+    ranked.emplace_back(around, bin);
+  }
+  std::sort(ranked.begin(), ranked.end(), std::greater<>());
+  std::vector<int64_t> tried;
+  for (const auto& [area, bin] : ranked) {
+    if (tried.size() == 2) break;
+    if (std::any_of(tried.begin(), tried.end(), [&](int64_t b) { return std::abs(b - bin) <= 2; })) continue;
+    tried.push_back(bin);
+    double weight = 0, sum = 0;
+    for (int64_t b = bin - 1; b <= bin + 1; ++b)
+      if (auto it = offset_sums.find(b); it != offset_sums.end()) weight += it->second.first, sum += it->second.second;
+    if (std::optional<GroundPlane> plane =
+            ground_at(mesh, sample, sampled, normal, static_cast<float>(sum / weight), tolerance, opt))
+      return plane;
+  }
+  return std::nullopt;
 }
 
 }  // namespace bodyskel

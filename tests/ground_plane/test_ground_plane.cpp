@@ -6,6 +6,8 @@
 #include "algo/ground_plane.h"
 #include "support/mesh_pieces.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace bodyskel {
@@ -84,6 +86,22 @@ TEST(GroundPlane, NoisyFloorIsFound) {
   ASSERT_TRUE(g.has_value());
   EXPECT_NEAR(g->normal.z(), 1.0f, 1e-3f);
   EXPECT_GT(g->triangles, 700u);
+}
+
+TEST(GroundPlane, TurnedNoisyFloorIsFoundWhole) {
+  // The noisy floor turned 35 degrees: averaged normals, cut by their direction cell,
+  // leaned the plane by tenths of a degree and a third of the floor was left (measured on
+  // a 2.5 m floor); the fitted plane takes it all.
+  Mesh m = body_on_floor(false);
+  for (uint32_t v = 8; v < 8 + 21 * 21; ++v) m.positions[v].z() = 0.005f * std::sin(37.0f * static_cast<float>(v));
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(0.61f, Vec3(1, 0.2f, 0.7f).normalized()).toRotationMatrix();
+  for (Vec3& p : m.positions) p = turn * p;
+  const std::optional<GroundPlane> g = find_ground_plane(m);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_GT(g->normal.dot(turn * Vec3::UnitZ()), std::cos(0.5f * static_cast<float>(M_PI) / 180));
+  uint32_t floor_on = 0;
+  for (uint32_t t = 12; t < 12 + 800; ++t) floor_on += g->on_plane[t];
+  EXPECT_EQ(floor_on, 800u);
 }
 
 }  // namespace
