@@ -1,6 +1,8 @@
 #include "algo/ground_plane.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <Eigen/Eigenvalues>
@@ -49,9 +51,46 @@ struct Areas {
   }
 };
 
-// The sampled triangles (sequential: at most GroundPlaneOptions::sample), normals with
-// canonical_sign.
+// Sampled triangles (see sample_faces), normals with canonical_sign, area as weighed.
 using Sample = std::vector<std::pair<uint32_t, Face>>;
+
+// The sample: every stride-th triangle, standing for `stride` triangles (its area counted
+// that many times), and every triangle larger than that (itself): a coarse platform's top
+// of two triangles under a finely meshed body must not fall between the strides.
+Sample sample_faces(const Mesh& mesh, uint32_t size) {
+  const uint32_t n = mesh.triangle_count();
+  const uint32_t stride = std::max<uint32_t>(1, n / std::max<uint32_t>(size, 1));
+  Sample sample;
+  std::vector<float> areas;
+  for (uint32_t t = 0; t < n; t += stride)
+    if (Face f = face(mesh, t); f.area > 0) {
+      f.normal = canonical_sign(f.normal);
+      areas.push_back(f.area);
+      sample.emplace_back(t, f);
+    }
+  if (stride == 1 || sample.empty()) return sample;
+  // Large: over `stride` times the strided triangles' median area (the mean would follow
+  // the very triangles it is to find).
+  std::nth_element(areas.begin(), areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2), areas.end());
+  const float large = areas[areas.size() / 2] * static_cast<float>(stride);
+  const float large_cross2 = 4 * large * large;  // |(b - a) x (c - a)|^2 of such a triangle
+  tbb::enumerable_thread_specific<Sample> found;
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n), [&](const tbb::blocked_range<uint32_t>& r) {
+    for (uint32_t t = r.begin(); t != r.end(); ++t) {
+      const Tri& tri = mesh.triangles[t];
+      const Vec3& a = mesh.positions[tri[0]];
+      if ((mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a).squaredNorm() > large_cross2 && t % stride != 0) {
+        Face f = face(mesh, t);
+        f.normal = canonical_sign(f.normal);
+        found.local().emplace_back(t, f);
+      }
+    }
+  });
+  for (auto& [t, f] : sample)
+    if (f.area <= large) f.area *= static_cast<float>(stride);
+  for (const Sample& part : found) sample.insert(sample.end(), part.begin(), part.end());
+  return sample;
+}
 
 // The plane through a candidate, fitted: twice, the least-squares plane (area-weighted,
 // through their corners: a coarse floor of two triangles has only two centroids) of the
@@ -181,14 +220,7 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   // holding the most area with their neighbours: two, since a platform's top and bottom
   // face the same way and hold the same area. In two steps since a noisy floor's own
   // normals scatter its offsets far from the origin.
-  const uint32_t stride = std::max<uint32_t>(1, n / std::max<uint32_t>(opt.sample, 1));
-  Sample sample;
-  sample.reserve(n / stride + 1);
-  for (uint32_t t = 0; t < n; t += stride)
-    if (Face f = face(mesh, t); f.area > 0) {
-      f.normal = canonical_sign(f.normal);
-      sample.emplace_back(t, f);
-    }
+  const Sample sample = sample_faces(mesh, opt.sample);
   auto direction_cell = [](const Vec3& normal) {
     uint32_t key = 0;
     for (int i = 0; i < 3; ++i) key = key << 4 | static_cast<uint32_t>(std::lround(normal[i] * 4.0f) + 4);

@@ -40,8 +40,11 @@ struct GroundPlaneOptions {
   // the soles on a floor, not the face of a box-like body, which the rest meets all round
   // its rim. Default 3: soles boxed in ~0.1 m^2 on a floor 1 m across (0.8 m^2) pass.
   float min_overhang = 3.0f;
-  // Candidates are found on at most this many triangles (an even stride through them);
-  // the plane's triangles are then collected from all of them.
+  // Candidates are found on about this many triangles (an even stride through them) and
+  // on every triangle larger than a stride's worth of area (a coarse platform's top under
+  // a fine body); the plane's triangles are then collected from all of them. Measured
+  // 2026-12-13 with the default, when there is no plane: 10-16 ms at 1M triangles, 40-45 ms
+  // at 5M (most of it the pass that finds the large triangles).
   uint32_t sample = 65536;
 };
 

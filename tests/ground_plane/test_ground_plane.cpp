@@ -104,5 +104,28 @@ TEST(GroundPlane, TurnedNoisyFloorIsFoundWhole) {
   EXPECT_EQ(floor_on, 800u);
 }
 
+TEST(GroundPlane, CoarsePlatformUnderAFineBodyIsSampled) {
+  // A body of 3200 small triangles (the four sides of a 0.4 x 0.3 x 1.8 box, 20 x 20 quads
+  // each) on a platform box of 12: a sample of 16 strides over ~200 triangles at a time,
+  // and the platform's top of two would fall between them; every triangle larger than a
+  // stride's worth of area is sampled too.
+  Mesh m;
+  auto side = [&](const Vec3& corner, const Vec3& along, float width) {
+    test::add_grid(m, 20, [&](float u, float v) { return Vec3(corner + u * width * along + v * 1.8f * Vec3::UnitZ()); });
+  };
+  side(Vec3(0, 0, 0), Vec3::UnitX(), 0.4f);
+  side(Vec3(0.4f, 0, 0), Vec3::UnitY(), 0.3f);
+  side(Vec3(0.4f, 0.3f, 0), -Vec3::UnitX(), 0.4f);
+  side(Vec3(0, 0.3f, 0), -Vec3::UnitY(), 0.3f);
+  add_box(m, Vec3(-0.4f, -0.45f, -0.15f), Vec3(0.8f, 0.75f, 0));
+  GroundPlaneOptions opt;
+  opt.sample = 16;
+  const std::optional<GroundPlane> g = find_ground_plane(m, opt);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(g->normal.z(), 1.0f, 1e-4f);
+  EXPECT_NEAR(g->offset, 0.0f, 1e-4f);
+  EXPECT_NEAR(g->beneath, 0.15f, 1e-4f);
+}
+
 }  // namespace
 }  // namespace bodyskel
