@@ -1,4 +1,5 @@
-// Ground plane: the floor (or a wall) a scan kept, fused to the body.
+// Ground plane: the floor (or a wall, or a platform's top) a scan kept, apart from the
+// body or fused to it.
 //
 // A booth or photogrammetry scan often keeps a patch of the floor welded to the soles: one
 // connected piece, so drop_specks cannot take it away, and the largest flat area of the
