@@ -2,7 +2,8 @@
 // segmentation, since a speck below the feet or above the head would change the stature,
 // and one near the floor would pass for a foot; a flat sheet (the floor or a wall a scan
 // kept, a backdrop, a card of hair) can be larger than the body and would be taken for
-// it, or tilt the up axis; so can a floor fused to the soles (algo/ground_plane).
+// it, or tilt the up axis; so can a floor fused to the soles or a platform under the feet
+// (algo/ground_plane: the plane's triangles and the pieces wholly beneath it go first).
 #pragma once
 
 #include "algo/ground_plane.h"
