@@ -54,8 +54,9 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   const BodyPieces pieces = drop_specks(mesh);
   const Mesh& body = pieces.dropped_any() ? pieces.mesh : mesh;
   if (pieces.ground_triangles)
-    r.warnings.push_back("a ground plane (" + std::to_string(pieces.ground_triangles) +
-                         " triangles: a floor or a wall the scan kept) ignored as not the body");
+    r.warnings.push_back("a ground plane (" + std::to_string(pieces.ground_triangles) + " triangles, " +
+                         std::to_string(pieces.ground_vertices) +
+                         " vertices on nothing else: a floor or a wall the scan kept) ignored as not the body");
   if (pieces.dropped_beneath)
     r.warnings.push_back(std::to_string(pieces.dropped_beneath) + " piece(s) beneath the ground plane (" +
                          std::to_string(pieces.dropped_beneath_vertices) +

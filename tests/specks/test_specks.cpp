@@ -87,6 +87,7 @@ TEST(Specks, PlatformBeneathTheGroundGoesWithIt) {
   add_box(m, Vec3(-0.4f, -0.45f, -0.15f), Vec3(0.8f, 0.75f, 0));
   const BodyPieces p = drop_specks(m);
   EXPECT_EQ(p.ground_triangles, 4u);  // the platform's top and the body's bottom face
+  EXPECT_EQ(p.ground_vertices, 0u);   // each corner of theirs is a side's too
   EXPECT_EQ(p.dropped_beneath, 1u);
   EXPECT_EQ(p.dropped_beneath_vertices, 8u);
   EXPECT_EQ(p.dropped_sheets, 0u);
