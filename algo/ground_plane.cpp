@@ -54,6 +54,14 @@ struct Areas {
 // Sampled triangles (see sample_faces), normals with canonical_sign, area as weighed.
 using Sample = std::vector<std::pair<uint32_t, Face>>;
 
+Face signed_face(const Mesh& mesh, uint32_t t) {
+  Face f = face(mesh, t);
+  f.normal = canonical_sign(f.normal);
+  return f;
+}
+
+float min_cos(const GroundPlaneOptions& opt) { return std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f); }
+
 // The sample: every stride-th triangle, standing for `stride` triangles (its area counted
 // that many times), and every triangle larger than that (itself): a coarse platform's top
 // of two triangles under a finely meshed body must not fall between the strides.
@@ -63,8 +71,7 @@ Sample sample_faces(const Mesh& mesh, uint32_t size) {
   Sample sample;
   std::vector<float> areas;
   for (uint32_t t = 0; t < n; t += stride)
-    if (Face f = face(mesh, t); f.area > 0) {
-      f.normal = canonical_sign(f.normal);
+    if (const Face f = signed_face(mesh, t); f.area > 0) {
       areas.push_back(f.area);
       sample.emplace_back(t, f);
     }
@@ -79,11 +86,8 @@ Sample sample_faces(const Mesh& mesh, uint32_t size) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
       const Tri& tri = mesh.triangles[t];
       const Vec3& a = mesh.positions[tri[0]];
-      if ((mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a).squaredNorm() > large_cross2 && t % stride != 0) {
-        Face f = face(mesh, t);
-        f.normal = canonical_sign(f.normal);
-        found.local().emplace_back(t, f);
-      }
+      if ((mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a).squaredNorm() > large_cross2 && t % stride != 0)
+        found.local().emplace_back(t, signed_face(mesh, t));
     }
   });
   for (auto& [t, f] : sample)
@@ -127,12 +131,12 @@ void fit_plane(const Mesh& mesh, const Sample& sample, float min_cos, float tole
 // The candidate plane (normal, offset), fitted, if it is the ground (the header's tests).
 std::optional<GroundPlane> ground_at(const Mesh& mesh, const Sample& sample, double sampled, Vec3 normal, float offset,
                                      float tolerance, const GroundPlaneOptions& opt) {
-  const float min_cos = std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f);
-  fit_plane(mesh, sample, min_cos, tolerance, normal, offset);
+  const float cos_limit = min_cos(opt);
+  fit_plane(mesh, sample, cos_limit, tolerance, normal, offset);
   GroundPlane plane;
   plane.normal = normal;
   plane.offset = offset;
-  auto facing = [&](const Face& f) { return std::abs(f.normal.dot(plane.normal)) >= min_cos; };
+  auto facing = [&](const Face& f) { return std::abs(f.normal.dot(plane.normal)) >= cos_limit; };
   auto height = [&](uint32_t v) { return plane.normal.dot(mesh.positions[v]) - plane.offset; };
   auto lies_on = [&](const Tri& tri, const Face& f) {
     return facing(f) && std::all_of(tri.begin(), tri.end(), [&](uint32_t v) { return std::abs(height(v)) <= tolerance; });
@@ -238,35 +242,35 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
     if (direction_cell(f.normal) == direction) normal_sum += f.area * f.normal;
   const Vec3 normal = normal_sum.normalized();
   if (!normal.allFinite()) return std::nullopt;
-  const float min_cos = std::cos(opt.max_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  const float cos_limit = min_cos(opt);
   const double bin_width = 4.0 * static_cast<double>(tolerance);
-  std::unordered_map<int64_t, double> offsets;
-  std::unordered_map<int64_t, std::pair<double, double>> offset_sums;  // area, area x offset
+  struct Bin {
+    double area = 0, moment = 0;  // area, and area times offset
+  };
+  std::unordered_map<int64_t, Bin> bins;
   for (const auto& [t, f] : sample)
-    if (std::abs(f.normal.dot(normal)) >= min_cos) {
+    if (std::abs(f.normal.dot(normal)) >= cos_limit) {
       const double d = normal.dot(f.centroid);
-      const int64_t bin = static_cast<int64_t>(std::floor(d / bin_width));
-      offsets[bin] += f.area;
-      offset_sums[bin].first += f.area, offset_sums[bin].second += f.area * d;
+      Bin& bin = bins[static_cast<int64_t>(std::floor(d / bin_width))];
+      bin.area += f.area, bin.moment += f.area * d;
     }
-  std::vector<std::pair<double, int64_t>> ranked;  // area of a bin with its neighbours
-  for (const auto& [bin, area] : offsets) {
-    double around = 0;
+  auto around = [&](int64_t bin) {  // the bin with its neighbours
+    Bin sum;
     for (int64_t b = bin - 1; b <= bin + 1; ++b)
-      if (auto it = offsets.find(b); it != offsets.end()) around += it->second;
-    ranked.emplace_back(around, bin);
-  }
+      if (auto it = bins.find(b); it != bins.end()) sum.area += it->second.area, sum.moment += it->second.moment;
+    return sum;
+  };
+  std::vector<std::pair<double, int64_t>> ranked;
+  for (const auto& [bin, own] : bins) ranked.emplace_back(around(bin).area, bin);
   std::sort(ranked.begin(), ranked.end(), std::greater<>());
   std::vector<int64_t> tried;
   for (const auto& [area, bin] : ranked) {
     if (tried.size() == 2) break;
     if (std::any_of(tried.begin(), tried.end(), [&](int64_t b) { return std::abs(b - bin) <= 2; })) continue;
     tried.push_back(bin);
-    double weight = 0, sum = 0;
-    for (int64_t b = bin - 1; b <= bin + 1; ++b)
-      if (auto it = offset_sums.find(b); it != offset_sums.end()) weight += it->second.first, sum += it->second.second;
+    const Bin sum = around(bin);
     if (std::optional<GroundPlane> plane =
-            ground_at(mesh, sample, sampled, normal, static_cast<float>(sum / weight), tolerance, opt))
+            ground_at(mesh, sample, sampled, normal, static_cast<float>(sum.moment / sum.area), tolerance, opt))
       return plane;
   }
   return std::nullopt;

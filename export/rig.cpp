@@ -77,7 +77,7 @@ void check_rig_input(const RigInput& rig, std::string_view who) {
       if (v >= mesh.vertex_count())
         throw Error(w + ": a triangle refers to vertex " + std::to_string(v) + " of " +
                     std::to_string(mesh.vertex_count()));
-  const Vec3 up = rig.up_direction.value_or(rig.up.vector());
+  const Vec3 up = rig.up_vector();
   const Vec3 side = rig.forward - rig.forward.dot(up) * up;
   if (!finite(rig.forward) || side.norm() < 1e-6f * std::max(1.0f, rig.forward.norm()))
     throw Error(w + ": forward direction (" + std::to_string(rig.forward.x()) + ", " +
@@ -122,7 +122,7 @@ std::span<const Joint> child_joints(Joint j) {
 
 RigAxes rig_axes(const RigInput& rig) {
   RigAxes a;
-  a.up = rig.up_direction.value_or(rig.up.vector()).normalized();
+  a.up = rig.up_vector().normalized();
   a.forward = (rig.forward - rig.forward.dot(a.up) * a.up).normalized();
   a.left = a.up.cross(a.forward);
   return a;

@@ -61,6 +61,7 @@ struct RigInput {
   std::optional<SignedAxis> declared_up;   // what the input file declared (Collada/glTF), if any
   std::optional<double> unit_meters;       // metres per input unit, if known
   std::string unit_name;                   // the input's unit name ("meter", "decimeter"), if known
+  Vec3 up_vector() const { return up_direction.value_or(up.vector()); }
 };
 
 // Orthonormal body axes in input coordinates: up (up_direction, else the body's up axis),

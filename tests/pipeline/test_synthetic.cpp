@@ -167,6 +167,13 @@ struct ScanOnAFloor {
   }
 };
 
+// Every joint of `r` within `tolerance` (fraction of stature) of `reference`'s.
+void expect_same_joints(const ExtractResult& r, const ExtractResult& reference, float tolerance) {
+  for (int j = 0; j < kJointCount; ++j)
+    EXPECT_LT((r.joints.position[j] - reference.joints.position[j]).norm(), tolerance * reference.frame.stature)
+        << joint_name(static_cast<Joint>(j));
+}
+
 bool warned(const ExtractResult& r, const std::string& what) {
   return std::any_of(r.warnings.begin(), r.warnings.end(),
                      [&](const std::string& w) { return w.find(what) != std::string::npos; });
@@ -181,9 +188,7 @@ TEST(Synthetic, FloorAndWallLargerThanTheBodyAreIgnored) {
   const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
   EXPECT_TRUE(warned(r, "ground plane"));
   EXPECT_TRUE(warned(r, "flat sheet"));
-  for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 1e-4f * s.plain.frame.stature)
-        << joint_name(static_cast<Joint>(j));
+  expect_same_joints(r, s.plain, 1e-4f);
   ASSERT_EQ(r.segmentation.vertex_part.size(), s.scan.vertex_count());
   for (uint32_t v = 0; v < s.scan.vertex_count(); ++v)
     ASSERT_EQ(r.segmentation.vertex_part[v], v < s.first_floor_vertex ? s.plain.segmentation.vertex_part[v] : kNoPart)
@@ -200,9 +205,7 @@ TEST(Synthetic, FloorFusedToTheSolesIsIgnored) {
   const ExtractResult r = extract_skeleton(s.scan, test::tbb_engine());
   EXPECT_TRUE(warned(r, "ground plane"));
   EXPECT_EQ(r.frame.up, s.plain.frame.up);
-  for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT((r.joints.position[j] - s.plain.joints.position[j]).norm(), 0.01f * s.plain.frame.stature)
-        << joint_name(static_cast<Joint>(j));
+  expect_same_joints(r, s.plain, 0.01f);
   for (uint32_t v = s.first_floor_vertex; v < s.scan.vertex_count(); ++v)
     ASSERT_EQ(r.segmentation.vertex_part[v], kNoPart) << v;
 }
@@ -225,8 +228,7 @@ TEST(Synthetic, PlatformUnderTheFeetIsIgnored) {
                 Vec3(c.x() + 0.5f * H, box.lo.y(), c.z() + 0.5f * H));
   const ExtractResult r = extract_skeleton(scan, test::tbb_engine());
   EXPECT_TRUE(warned(r, "beneath the ground plane"));
-  for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT((r.joints.position[j] - plain.joints.position[j]).norm(), 0.01f * H) << joint_name(static_cast<Joint>(j));
+  expect_same_joints(r, plain, 0.01f);
 }
 
 TEST(Synthetic, TiltedScanGivesTheUprightJoints) {
