@@ -14,6 +14,8 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace bodyskel {
@@ -337,6 +339,35 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const Surfa
   return SignedAxis{static_cast<Axis>(up), mean >= 0.5 * (box.lo[up] + box.hi[up]) ? 1 : -1};
 }
 
+// The angle of the highest score: a coarse scan, then a finer one around the coarse best,
+// each TBB-parallel. Ties go to the coarse best, then to the first fine angle.
+struct AngleSearch {
+  double centre = 0;       // radians
+  double coarse_step = 0;  // coarse_count angles at this step, centred on `centre`
+  int coarse_count = 1;    // odd
+  double fine_step = 0;    // 2 * fine_reach + 1 angles at this step around the coarse best
+  int fine_reach = 0;
+};
+
+template <typename Score>
+double best_angle(const AngleSearch& s, const Score& score) {
+  auto scan = [&](double centre, double step, int count) {
+    std::vector<double> values(count);
+    tbb::parallel_for(0, count, [&](int i) { values[i] = score(centre + (i - count / 2) * step); });
+    return values;
+  };
+  const std::vector<double> coarse = scan(s.centre, s.coarse_step, s.coarse_count);
+  const int best = static_cast<int>(std::max_element(coarse.begin(), coarse.end()) - coarse.begin());
+  const double coarse_best = s.centre + (best - s.coarse_count / 2) * s.coarse_step;
+  const std::vector<double> fine = scan(coarse_best, s.fine_step, 2 * s.fine_reach + 1);
+  double angle = coarse_best, value = coarse[best];
+  for (int k = 0; k <= 2 * s.fine_reach; ++k)
+    if (fine[k] > value) value = fine[k], angle = coarse_best + (k - s.fine_reach) * s.fine_step;
+  return angle;
+}
+
+constexpr double kDegree = M_PI / 180.0;
+
 // Normal of the body's mirror plane: the horizontal direction of best mirror symmetry,
 // searched within 40 degrees of the direction of widest spread (shoulders and arms make
 // a body wider than deep; without that bound a body that is nearly front-back symmetric,
@@ -353,30 +384,25 @@ Vec3 detect_lateral(const std::vector<Vec3>& pts, const Vec3& up, int cells) {
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const double widest = std::atan2(eig.eigenvectors()(1, 1), eig.eigenvectors()(0, 1));
-  auto score = [&](double angle) {
-    Vec3 n = static_cast<float>(std::cos(angle)) * u + static_cast<float>(std::sin(angle)) * v;
+  // +-40 degrees in 3 degree steps, refined to half a degree.
+  const double angle = best_angle({widest, 3 * kDegree, 27, 0.5 * kDegree, 5}, [&](double a) {
+    Vec3 n = static_cast<float>(std::cos(a)) * u + static_cast<float>(std::sin(a)) * v;
     return mirror_symmetry(pts, {n, up.cross(n), up}, cells);
-  };
-  constexpr int kCoarse = 27;  // 3 degree steps over +-40 degrees
-  std::vector<double> coarse(kCoarse);
-  auto coarse_angle = [&](int i) { return widest + (i - kCoarse / 2) * (M_PI / 60.0); };
-  tbb::parallel_for(0, kCoarse, [&](int i) { coarse[i] = score(coarse_angle(i)); });
-  const int best = static_cast<int>(std::max_element(coarse.begin(), coarse.end()) - coarse.begin());
-  double best_angle = coarse_angle(best), best_score = coarse[best];
-  for (int k = -5; k <= 5; ++k) {  // refine to half a degree
-    const double a = coarse_angle(best) + k * (M_PI / 360.0);
-    const double s = score(a);
-    if (s > best_score) best_score = s, best_angle = a;
-  }
-  return static_cast<float>(std::cos(best_angle)) * u + static_cast<float>(std::sin(best_angle)) * v;
+  });
+  return static_cast<float>(std::cos(angle)) * u + static_cast<float>(std::sin(angle)) * v;
 }
 
-// Position of the mirror plane along `lateral`: the median of the surface samples, moved
-// to the offset of best mirror symmetry within 15 % of stature. A large patch off to one
-// side (a crumpled noisy scan patch, a bag) pulls the median; the occupancy does not care.
-// One occupancy grid, planes tried at half-cell steps: mirroring across the plane at
-// half-cell h maps lateral cell i to h - 1 - i, and |mirror(A)| = |A|.
-float mirror_plane_offset(const std::vector<Vec3>& pts, const Vec3& lateral, const Vec3& up, float stature, int cells) {
+// The mirror plane across `lateral`: the median of the surface samples, moved to the
+// offset of best mirror symmetry within 15 % of stature. A large patch off to one side (a
+// crumpled noisy scan patch, a bag) pulls the median; the occupancy does not care. One
+// occupancy grid, planes tried at half-cell steps: mirroring across the plane at half-cell
+// h maps lateral cell i to h - 1 - i, and |mirror(A)| = |A|.
+struct MirrorPlane {
+  float offset = 0;     // along lateral
+  double symmetry = 0;  // the occupancy's intersection over union with its mirror image
+};
+
+MirrorPlane mirror_plane(const std::vector<Vec3>& pts, const Vec3& lateral, const Vec3& up, float stature, int cells) {
   const GridFrame f = grid_frame(pts, {lateral, up.cross(lateral), up}, cells);
   const OccupancyGrid grid = occupancy(f, f.box.lo.x(), static_cast<int>(f.box.extent().x() / f.size) + 1);
   const int centre = static_cast<int>(std::lround(2 * (median_along(pts, lateral) - f.box.lo.x()) / f.size));
@@ -387,7 +413,20 @@ float mirror_plane_offset(const std::vector<Vec3>& pts, const Vec3& lateral, con
   int best = reach;
   for (int i = 0; i <= 2 * reach; ++i)
     if (score[i] > score[best] || (score[i] == score[best] && std::abs(i - reach) < std::abs(best - reach))) best = i;
-  return f.box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * f.size;
+  return {f.box.lo.x() + 0.5f * static_cast<float>(centre - reach + best) * f.size, score[best]};
+}
+
+// The roll that makes `lateral`, turned towards `up` by it, the normal of the best mirror
+// plane (which then holds up turned by as much): a body leaning sideways in the input's
+// frame, whose mirror plane, held square to an up off by the lean, cuts it aslant. Each
+// roll scored at its plane's best offset: at the median a patch beside the body pulled
+// the plane off it, and a roll that moved the median back looked better. Searched over
+// +-16 degrees in 2 degree steps, refined to half a degree.
+double mirror_roll(const std::vector<Vec3>& pts, const Vec3& up, const Vec3& lateral, float stature, int cells) {
+  return best_angle({0.0, 2 * kDegree, 17, 0.5 * kDegree, 2}, [&](double roll) {
+    const float c = static_cast<float>(std::cos(roll)), s = static_cast<float>(std::sin(roll));
+    return mirror_plane(pts, c * lateral + s * up, c * up - s * lateral, stature, cells).symmetry;
+  });
 }
 
 // The points' principal axes (rows, by decreasing spread, unit, right-handed), the
@@ -464,6 +503,13 @@ Vec3 tilted_up(const Mesh& mesh, const LevelSetEngine& engine, const Eigen::Matr
   return axes.transpose() * up.vector();
 }
 
+// The lowest and the highest of the vertices along `dir`.
+std::pair<float, float> span_along(const Mesh& mesh, const Vec3& dir) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const Vec3& p : mesh.positions) lo = std::min(lo, dir.dot(p)), hi = std::max(hi, dir.dot(p));
+  return {lo, hi};
+}
+
 // The input axis nearest to a direction.
 SignedAxis nearest_axis(const Vec3& d) {
   Eigen::Index i;
@@ -486,12 +532,13 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   const std::vector<Vec3>& pts = surface.voxels;
   BodyFrame frame;
   Vec3 up;
+  const PrincipalAxes body = body_axes(pts);
+  const bool has_length = body.variance[0] >= kLengthOverWidth * body.variance[1];
   if (opt.up) {
     frame.up = *opt.up;
     frame.up_source = "override";
     up = frame.up.vector();
-  } else if (const PrincipalAxes body = body_axes(pts);
-             body.variance[0] < kLengthOverWidth * body.variance[1] ||
+  } else if (!has_length ||
              body.axes.row(0).cwiseAbs().maxCoeff() >= std::cos(opt.axis_snap_deg * static_cast<float>(M_PI) / 180.0f)) {
     frame.up = detect_up(mesh, engine, surface, opt, frame.up_source);
     up = frame.up.vector();
@@ -499,20 +546,49 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     up = tilted_up(mesh, engine, body.axes, opt, frame.up_source);
     frame.up = nearest_axis(up);
   }
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (const Vec3& p : mesh.positions) lo = std::min(lo, up.dot(p)), hi = std::max(hi, up.dot(p));
-  frame.stature = hi - lo;
-  if (!(frame.stature > 0)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
-
-  Vec3 forward;
+  // A floor's normal near the detected up is up (OrientationOptions::floor_normal).
+  bool on_floor = false;
+  if (!opt.up && opt.floor_normal) {
+    const Vec3 floor = opt.floor_normal->normalized();
+    if (std::abs(floor.dot(up)) >= std::cos(opt.floor_max_deg * kDegree)) {
+      up = floor.dot(up) >= 0 ? floor : Vec3(-floor);
+      frame.up = nearest_axis(up);
+      frame.up_source += ", floor";
+      on_floor = true;
+    }
+  }
+  auto [lo, hi] = span_along(mesh, up);
+  if (!(hi > lo)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
+  // The mirror plane's normal: detected square to up, or square to the forward override.
+  Vec3 lateral;
   if (opt.forward) {
-    forward = *opt.forward - opt.forward->dot(up) * up;
-    if (forward.norm() < 1e-6f)
-      throw NotHumanoidError("orientation", "the forward override is parallel to the up axis");
+    const Vec3 f = *opt.forward - opt.forward->dot(up) * up;
+    if (f.norm() < 1e-6f) throw NotHumanoidError("orientation", "the forward override is parallel to the up axis");
+    lateral = f.cross(up).normalized();
+  } else {
+    lateral = detect_lateral(pts, up, opt.symmetry_grid);
+  }
+  // A detected up leaning sideways (see OrientationOptions::roll_snap_deg) turns, with the
+  // detected mirror plane's normal, by the roll that makes the body symmetric across it;
+  // not a blob's (a sphere is as symmetric rolled as not).
+  if (!opt.up && !opt.forward && !on_floor && has_length) {
+    const double roll = mirror_roll(pts, up, lateral, hi - lo, opt.symmetry_grid);
+    if (std::abs(roll) >= opt.roll_snap_deg * kDegree) {
+      const float c = static_cast<float>(std::cos(roll)), s = static_cast<float>(std::sin(roll));
+      const Vec3 turned_lateral = (c * lateral + s * up).normalized();
+      up = (c * up - s * lateral).normalized();
+      lateral = turned_lateral;
+      frame.up = nearest_axis(up);
+      frame.up_source += ", rolled";
+      std::tie(lo, hi) = span_along(mesh, up);
+    }
+  }
+  frame.stature = hi - lo;
+
+  Vec3 forward = up.cross(lateral);
+  if (opt.forward) {
     frame.forward_source = "override";
   } else {
-    const Vec3 lateral = detect_lateral(pts, up, opt.symmetry_grid);
-    forward = up.cross(lateral);
     // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
     const float h = frame.stature;
     const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
@@ -526,7 +602,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   frame.rotation.row(2) = up.transpose();
   // Origin: mirror plane (best symmetry near the median lateral coordinate), median
   // depth, floor.
-  const float mirror = mirror_plane_offset(pts, frame.left, up, frame.stature, opt.symmetry_grid);
+  const float mirror = mirror_plane(pts, frame.left, up, frame.stature, opt.symmetry_grid).offset;
   frame.origin = mirror * frame.left + median_along(pts, frame.forward) * frame.forward + lo * up;
   return frame;
 }

@@ -38,6 +38,25 @@ struct OrientationOptions {
   // degrees and 14 random rotations of the real models came within 0.1 % of upright.
   // Default 12.
   float axis_snap_deg = 12.0f;
+  // A detected up (either path above; not with a forward override) turns about the
+  // forward direction when the body's mirror plane, searched over rolls of +-16 degrees,
+  // leans at least this many degrees off it: a standing body's mirror plane holds up. An
+  // input axis within axis_snap_deg of the body's length can still be a sideways lean of
+  // up to 12 degrees, and a mirror plane held square to it cut the feet off to one side
+  // (rolled 8-10 degrees, half of 9 generated bodies did not extract: "both supports at the
+  // floor lie on one side"). Measured 2026-12-13: the roll found on upright bodies is
+  // 0-1 degree on the seven real models and on 120 generated ones (so 2); on 9 generated
+  // bodies rolled 4, 8 and 10 degrees, 3.5-4.5, 7.5-8.5 and 9.5-10.5. Default 2.
+  float roll_snap_deg = 2.0f;
+  // The normal of a floor the body stands on, if the input had one (extract_skeleton
+  // passes drop_specks' ground plane): a detected up within floor_max_deg of its line
+  // becomes it, with the detected sign, and the roll above is not searched. The floor
+  // gives up to its fit's precision, the body's shape only to its own lean: up an input
+  // axis within axis_snap_deg of a scan leaning forward 8-12 degrees, 0.2-0.3 % of
+  // stature lost per joint; the principal axes lean with bent knees or a head held
+  // forward. 30 degrees: a wall's normal lies square to up. Default: none.
+  std::optional<Vec3> floor_normal;
+  float floor_max_deg = 30.0f;
 };
 
 struct BodyFrame {
@@ -51,7 +70,9 @@ struct BodyFrame {
   Vec3 forward;           // input coordinates, unit
   Vec3 left;              // anatomical left, input coordinates, unit (= up x forward)
   float stature = 0.0f;   // extent along up, input units
-  std::string up_source;       // "override", "geometry", "file"; ", tilted" appended off-axis
+  std::string up_source;       // "override", "geometry", "file"; ", tilted" appended off-axis,
+                               // ", rolled" when turned by the mirror plane's roll,
+                               // ", floor" when taken from floor_normal
   std::string forward_source;  // "override", "feet"
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }

@@ -73,6 +73,7 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
     remains = without_ground(input, *ground);
     out.ground_triangles = ground->triangles;
     out.ground_vertices = input.vertex_count() - static_cast<uint32_t>(remains.input_vertex.size());
+    out.ground_normal = ground->normal;
   }
   const Mesh& mesh = ground ? remains.mesh : input;
   auto to_input = [&](uint32_t v) { return ground ? remains.input_vertex[v] : v; };

@@ -10,6 +10,7 @@
 #include "core/mesh.h"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace bodyskel {
@@ -39,6 +40,7 @@ struct BodyPieces {
   std::vector<uint32_t> input_vertex;
   uint32_t ground_triangles = 0;  // on the ground plane, dropped
   uint32_t ground_vertices = 0;   // only on those triangles, dropped
+  std::optional<Vec3> ground_normal;  // the ground plane's, towards the body, when there was one
   uint32_t dropped_pieces = 0;    // specks, sheets and pieces beneath, of what the ground left
   uint32_t dropped_vertices = 0;  // theirs
   uint32_t dropped_sheets = 0;    // of dropped_pieces, the flat sheets

@@ -70,7 +70,9 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
                          std::to_string(pieces.dropped_vertices - pieces.dropped_sheet_vertices -
                                         pieces.dropped_beneath_vertices) +
                          " vertices) ignored as specks");
-  r.frame = find_body_frame(body, engine, opt.orientation);
+  OrientationOptions orientation = opt.orientation;
+  if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;
+  r.frame = find_body_frame(body, engine, orientation);
   const Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");
 

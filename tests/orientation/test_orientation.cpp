@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "cross_sections/test_shapes.h"
 #include "io/mesh_io.h"
+#include "support/rotations.h"
 
 #include <gtest/gtest.h>
 
@@ -91,15 +92,15 @@ void expect_proper_frame(const BodyFrame& f) {
   EXPECT_TRUE(f.rotation.row(1).transpose().isApprox(f.forward, 1e-5f));
   const Vec3 up = f.rotation.row(2).transpose();
   EXPECT_TRUE(f.left.isApprox(up.cross(f.forward), 1e-5f));
-  // frame.up: the input axis nearest to up (up itself unless the input is tilted).
+  // frame.up: the input axis nearest to up (up itself unless tilted, rolled or floored).
   Eigen::Index nearest;
   up.cwiseAbs().maxCoeff(&nearest);
   EXPECT_EQ(f.up, (SignedAxis{static_cast<Axis>(nearest), up[nearest] > 0 ? 1 : -1}));
-  if (f.up_source.find("tilted") == std::string::npos) EXPECT_TRUE(up.isApprox(f.up.vector(), 1e-5f));
-}
-
-float degrees_between(const Vec3& a, const Vec3& b) {
-  return static_cast<float>(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0f, 1.0f)) * 180 / M_PI);
+  const bool turned = f.up_source.find("tilted") != std::string::npos ||
+                      f.up_source.find("rolled") != std::string::npos || f.up_source.find("floor") != std::string::npos;
+  if (!turned) {
+    EXPECT_TRUE(up.isApprox(f.up.vector(), 1e-5f));
+  }
 }
 
 class AxisAligned : public ::testing::TestWithParam<std::tuple<int, int>> {};
@@ -158,14 +159,14 @@ TEST_P(Yaw, ForwardWithinFiveDegrees) {
   const Model& model = kModels[model_index];
   const Mesh* original = load(model);
   if (!original) GTEST_SKIP() << model_path(model) << " not found";
-  const Eigen::Matrix3f rot = Eigen::AngleAxisf(degrees * float(M_PI) / 180, model.up).toRotationMatrix();
+  const Eigen::Matrix3f rot = test::rotation_deg(degrees, model.up);
   const Mesh mesh = transformed(*original, rot, 1.0f, Vec3::Zero());
   const BodyFrame f = find_body_frame(mesh, tbb_engine());
   expect_proper_frame(f);
   EXPECT_TRUE(f.up.vector().isApprox(model.up)) << f.up.name();
-  EXPECT_LT(degrees_between(f.forward, rot * model.forward), 5.0f)
+  EXPECT_LT(test::degrees_between(f.forward, rot * model.forward), 5.0f)
       << "forward " << f.forward.transpose() << ", truth " << (rot * model.forward).transpose();
-  EXPECT_LT(degrees_between(f.left, rot * model.left), 5.0f);
+  EXPECT_LT(test::degrees_between(f.left, rot * model.left), 5.0f);
 }
 
 INSTANTIATE_TEST_SUITE_P(RealModels, Yaw, ::testing::Combine(::testing::Range(0, 3), ::testing::Values(17.0f, 100.0f, 233.0f)),
@@ -183,7 +184,7 @@ Eigen::Matrix3f tilt(int i) {
   const std::pair<float, Vec3> turns[] = {{25, Vec3(1, 0, 0.4f)}, {35, Vec3(1, 0.2f, 0.7f)},
                                           {120, Vec3(0.6f, -0.8f, 0.3f)}, {200, Vec3(0.3f, 1, -0.5f)}};
   const auto& [degrees, axis] = turns[i];
-  return Eigen::AngleAxisf(degrees * static_cast<float>(M_PI) / 180, axis.normalized()).toRotationMatrix();
+  return test::rotation_deg(degrees, axis);
 }
 
 TEST_P(Tilted, UpForwardAndLeftAsAnyDirection) {
@@ -199,9 +200,9 @@ TEST_P(Tilted, UpForwardAndLeftAsAnyDirection) {
   expect_proper_frame(f);
   EXPECT_NE(f.up_source.find("tilted"), std::string::npos) << f.up_source;
   // The body's length leans a few degrees off up (0.4-3.6 on the real models).
-  EXPECT_LT(degrees_between(f.rotation.row(2).transpose(), up), 5.0f);
-  EXPECT_LT(degrees_between(f.forward, rot * model.forward), 8.0f);
-  EXPECT_LT(degrees_between(f.left, rot * model.left), 8.0f);
+  EXPECT_LT(test::degrees_between(f.rotation.row(2).transpose(), up), 5.0f);
+  EXPECT_LT(test::degrees_between(f.forward, rot * model.forward), 8.0f);
+  EXPECT_LT(test::degrees_between(f.left, rot * model.left), 8.0f);
   const float height = model.to_m * extent_along(*original, model.up);
   EXPECT_NEAR(f.stature, height, 0.02f * height);
 }
@@ -211,6 +212,59 @@ INSTANTIATE_TEST_SUITE_P(RealModels, Tilted, ::testing::Combine(::testing::Range
                            return std::string(kModels[std::get<0>(info.param)].name) + "_tilt" +
                                   std::to_string(std::get<1>(info.param));
                          });
+
+// Leaning sideways by less than axis_snap_deg: the input's axis is the first guess, and
+// the mirror plane's roll turns it upright.
+class Rolled : public ::testing::TestWithParam<std::tuple<int, float>> {};
+
+TEST_P(Rolled, SidewaysLeanIsTurnedUpright) {
+  const auto [model_index, degrees] = GetParam();
+  const Model& model = kModels[model_index];
+  const Mesh* original = load(model);
+  if (!original) GTEST_SKIP() << model_path(model) << " not found";
+  const Eigen::Matrix3f rot = test::rotation_deg(degrees, model.forward);
+  const Mesh mesh = transformed(*original, rot, 1.0f, Vec3::Zero());
+  const BodyFrame f = find_body_frame(mesh, tbb_engine());
+  expect_proper_frame(f);
+  EXPECT_EQ(f.up_source, "geometry, rolled");
+  EXPECT_EQ(f.up.vector(), model.up);
+  EXPECT_LT(test::degrees_between(f.rotation.row(2).transpose(), rot * model.up), 1.0f);
+  // Left carries the mirror plane's yaw as well (upright: within 5 degrees, above).
+  EXPECT_LT(test::degrees_between(f.left, rot * model.left), 3.0f);
+}
+
+INSTANTIATE_TEST_SUITE_P(RealModels, Rolled, ::testing::Combine(::testing::Range(0, 3), ::testing::Values(-6.0f, 9.0f)),
+                         [](const auto& info) {
+                           return std::string(kModels[std::get<0>(info.param)].name) + "_" +
+                                  (std::get<1>(info.param) < 0 ? "minus" : "plus") +
+                                  std::to_string(static_cast<int>(std::abs(std::get<1>(info.param))));
+                         });
+
+TEST(Floor, ItsNormalNearUpIsUp) {
+  const Model& model = kModels[0];  // mh_male: up +y, forward +z
+  const Mesh* original = load(model);
+  if (!original) GTEST_SKIP() << model_path(model) << " not found";
+  // Leaning 7 degrees forward: the input's axis stands, the mirror plane cannot see it.
+  const Eigen::Matrix3f rot = test::rotation_deg(7, model.left);
+  const Mesh mesh = transformed(*original, rot, 1.0f, Vec3::Zero());
+  const BodyFrame plain = find_body_frame(mesh, tbb_engine());
+  EXPECT_EQ(plain.up_source, "geometry");
+  OrientationOptions opt;
+  opt.floor_normal = -2.0f * (rot * model.up);  // any length, either sign
+  const BodyFrame f = find_body_frame(mesh, tbb_engine(), opt);
+  expect_proper_frame(f);
+  EXPECT_EQ(f.up_source, "geometry, floor");
+  EXPECT_LT(test::degrees_between(f.rotation.row(2).transpose(), rot * model.up), 1e-3f);
+  EXPECT_LT(test::degrees_between(f.forward, rot * model.forward), 5.0f);
+  // A wall's normal (square to up) is not the floor's; an up override wins over a floor.
+  opt.floor_normal = rot * model.forward;
+  EXPECT_EQ(find_body_frame(mesh, tbb_engine(), opt).up_source, "geometry");
+  opt.floor_normal = rot * model.up;
+  opt.up = SignedAxis{Axis::Y, 1};
+  const BodyFrame forced = find_body_frame(mesh, tbb_engine(), opt);
+  EXPECT_EQ(forced.up_source, "override");
+  EXPECT_EQ(Vec3(forced.rotation.row(2).transpose()), Vec3::UnitY());
+}
 
 TEST(Overrides, UpAndForwardAreHonoured) {
   const Model& model = kModels[0];  // mh_male: up +y, forward +z
@@ -306,6 +360,7 @@ TEST(MirrorPlane, StaysOnTheBodyBesideALargeCrumpledPatch) {
   for (uint32_t t = 0; t < mesh.triangle_count(); ++t) total += mesh.triangle_area(t);
   ASSERT_GT(total, 1.5 * body_area);
   const BodyFrame f = find_body_frame(mesh, tbb_engine());
+  EXPECT_EQ(f.up_source, clean.up_source);
   EXPECT_NEAR(f.left.dot(f.origin - clean.origin), 0.0f, 0.01f * h);
 }
 
@@ -328,7 +383,9 @@ TEST(BadShapes, SphereAndCubeGetAFrameAndSegmentationRejectsThem) {
   for (const Mesh* mesh : {&sphere, &cube}) {
     const BodyFrame f = find_body_frame(*mesh, tbb_engine());
     expect_proper_frame(f);
-    EXPECT_NEAR(f.stature, 1.0f, 1e-4f);
+    // Up may be any direction (the sphere's roll is a matter of chance): the UV sphere is
+    // 1 tall along its pole and 0.9993 across.
+    EXPECT_NEAR(f.stature, 1.0f, 1e-3f);
     const Mesh canonical = canonical_copy(*mesh, f);
     try {
       segment_body(canonical, f.stature, tbb_engine());

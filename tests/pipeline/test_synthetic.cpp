@@ -22,6 +22,7 @@
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
 #include "support/mesh_pieces.h"
+#include "support/rotations.h"
 
 namespace bodyskel {
 namespace {
@@ -167,10 +168,12 @@ struct ScanOnAFloor {
   }
 };
 
-// Every joint of `r` within `tolerance` (fraction of stature) of `reference`'s.
-void expect_same_joints(const ExtractResult& r, const ExtractResult& reference, float tolerance) {
+// Every joint of `r` within `tolerance` (fraction of stature) of `reference`'s, turned
+// by `turn` (the rotation that took the reference's input to r's).
+void expect_same_joints(const ExtractResult& r, const ExtractResult& reference, float tolerance,
+                        const Eigen::Matrix3f& turn = Eigen::Matrix3f::Identity()) {
   for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT((r.joints.position[j] - reference.joints.position[j]).norm(), tolerance * reference.frame.stature)
+    EXPECT_LT((r.joints.position[j] - turn * reference.joints.position[j]).norm(), tolerance * reference.frame.stature)
         << joint_name(static_cast<Joint>(j));
 }
 
@@ -210,6 +213,48 @@ TEST(Synthetic, FloorFusedToTheSolesIsIgnored) {
     ASSERT_EQ(r.segmentation.vertex_part[v], kNoPart) << v;
 }
 
+TEST(Synthetic, FloorUnderAForwardLeanGivesUpExactly) {
+  // The welded floor's scan leaning 10 degrees forward of its input's up axis: within
+  // axis_snap_deg, so up was that axis and every slice cut the body aslant (measured on
+  // nine generated bodies: 0.2-0.3 % of stature lost per joint). The floor's normal is up
+  // now: the joints as upright, turned (measured: within 0.01 % of stature).
+  const ScanOnAFloor s(0.0f, true);
+  const Vec3 up = s.body.up.vector(), lateral = up.cross(s.body.forward);
+  const Eigen::Matrix3f turn = test::rotation_deg(10, lateral);
+  Mesh scan = s.scan;
+  for (Vec3& p : scan.positions) p = turn * p;
+  const ExtractResult upright = extract_skeleton(s.scan, test::tbb_engine());
+  const ExtractResult r = extract_skeleton(scan, test::tbb_engine());
+  EXPECT_NE(r.frame.up_source.find("floor"), std::string::npos) << r.frame.up_source;
+  EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * up), 0.05f);
+  expect_same_joints(r, upright, 0.001f, turn);
+}
+
+TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
+  // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
+  // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
+  // and these three did not extract ("both supports at the floor lie on one side of the
+  // body's mirror plane"). The mirror plane's roll turns up upright. Measured 2026-12-13:
+  // up within 0.5 degrees, mean joint 0.1-0.3 % of stature from the upright extraction's.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+    const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = pose}), gen);
+    const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
+    const Eigen::Matrix3f turn = test::rotation_deg(10, body.forward);
+    Mesh leaning = body.mesh;
+    for (Vec3& p : leaning.positions) p = turn * p;
+    const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
+    EXPECT_NE(r.frame.up_source.find("rolled"), std::string::npos) << r.frame.up_source;
+    EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), 1.0f);
+    float sum = 0;
+    for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - turn * upright.joints.position[j]).norm();
+    const float mean = sum / static_cast<float>(kJointCount) / upright.frame.stature;
+    RecordProperty("pose_" + std::to_string(static_cast<int>(pose)) + "_mean_joint_shift", std::to_string(mean));
+    EXPECT_LT(mean, 0.01f) << static_cast<int>(pose);
+  }
+}
+
 TEST(Synthetic, PlatformUnderTheFeetIsIgnored) {
   // Standing on a box a stature across and a tenth deep (a scanning booth's platform, not
   // a flat sheet): the box's top was read as the floor, one region, so this body did not
@@ -241,7 +286,7 @@ TEST(Synthetic, TiltedScanGivesTheUprightJoints) {
   const SyntheticBody body = generate_body(random_body_params(7, RandomBodyOptions{.pose = Pose::T}), gen);
   const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
   for (const auto& [degrees, axis] : {std::pair{35.0f, Vec3(1, 0.2f, 0.7f)}, std::pair{120.0f, Vec3(0.6f, -0.8f, 0.3f)}}) {
-    const Eigen::Matrix3f turn = Eigen::AngleAxisf(degrees * static_cast<float>(M_PI) / 180, axis.normalized()).toRotationMatrix();
+    const Eigen::Matrix3f turn = test::rotation_deg(degrees, axis);
     Mesh tilted = body.mesh;
     for (Vec3& p : tilted.positions) p = turn * p;
     const ExtractResult r = extract_skeleton(tilted, test::tbb_engine());
