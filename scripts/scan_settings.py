@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Puts each body of a generated set into a scan's setting: turned at random (half of
-them), and standing on a floor (apart, or welded to the soles), on a platform box, or
-bare. For the robustness of drop_specks' ground plane and orientation's tilted path.
+"""Puts each body of a generated set into a scan's setting: turned at random (a third of
+them), leaning 4-12 degrees (a third), and standing on a floor (apart, or welded to the
+soles), on a platform box, or bare. For the robustness of drop_specks' ground plane and
+orientation's tilted, rolled and floor paths.
 
     build/bodyskel gen --out out/syn --count 30 --seed 71 --random-frame --format obj --artefacts all
     python3 scripts/scan_settings.py out/syn out/scan [--seed 42]
@@ -27,6 +28,16 @@ def random_rotation(rnd):
     return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
             [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def axis_rotation(axis, degrees):
+    """The rotation by `degrees` about the unit vector `axis` (Rodrigues), as rows."""
+    x, y, z = axis
+    c, s = math.cos(math.radians(degrees)), math.sin(math.radians(degrees))
+    t = 1 - c
+    return [[c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+            [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+            [z * x * t - y * s, z * y * t + x * s, c + z * z * t]]
 
 
 def floor_grid(lo_up, centre, up, across, side, n, noise, rnd):
@@ -104,7 +115,20 @@ def main():
                     welds.append((k, q, q + 1))
         elif kind == 'platform':
             extra_v, extra_f = platform_box(sole, centre, up, across, 0.45 * H, 0.08 * H)
-        R = random_rotation(rnd) if rnd.random() < 0.5 else [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+        # A third turned any way (a scanner's own frame), a third leaning 4-12 degrees about a
+        # horizontal axis (within orientation's axis_snap_deg: the input's axis is its first
+        # guess of up), a third upright.
+        pick = rnd.random()
+        if pick < 1 / 3:
+            R, frame = random_rotation(rnd), 'turned'
+        elif pick < 2 / 3:
+            a = rnd.uniform(0, 2 * math.pi)
+            axis = [0.0, 0.0, 0.0]
+            axis[across[0]], axis[across[1]] = math.cos(a), math.sin(a)
+            lean = rnd.uniform(4, 12)
+            R, frame = axis_rotation(axis, lean), 'leaning %.1f deg' % lean
+        else:
+            R, frame = [[1, 0, 0], [0, 1, 0], [0, 0, 1]], 'upright'
         turn = lambda p: [sum(R[i][k] * p[k] for k in range(3)) for i in range(3)]
         base = len(V)
         faces = (F + ['f %d %d %d' % tuple(base + x + 1 for x in t) for t in extra_f] +
@@ -116,7 +140,7 @@ def main():
             with open(os.path.join(d, 'mesh.obj'), 'w') as f:
                 f.write('\n'.join(['v %f %f %f' % tuple(turn(v)) for v in verts] + fs) + '\n')
         json.dump(gt, open(os.path.join(args.out, 'gt', name, 'joints_gt.json'), 'w'))
-        kinds.append('%s %s %s' % (name, kind, 'upright' if R[0][0] == 1 and R[1][1] == 1 else 'turned'))
+        kinds.append('%s %s %s' % (name, kind, frame))
     os.makedirs(args.out, exist_ok=True)
     open(os.path.join(args.out, 'kinds.txt'), 'w').write('\n'.join(kinds) + '\n')
 
