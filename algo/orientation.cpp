@@ -421,7 +421,8 @@ MirrorPlane mirror_plane(const std::vector<Vec3>& pts, const Vec3& lateral, cons
 // frame, whose mirror plane, held square to an up off by the lean, cuts it aslant. Each
 // roll scored at its plane's best offset: at the median a patch beside the body pulled
 // the plane off it, and a roll that moved the median back looked better. Searched over
-// +-16 degrees in 2 degree steps, refined to half a degree.
+// +-16 degrees in 2 degree steps, refined to half a degree (7-9 ms: the surface points
+// are one per voxel, ~25k whatever the mesh's size).
 double mirror_roll(const std::vector<Vec3>& pts, const Vec3& up, const Vec3& lateral, float stature, int cells) {
   return best_angle({0.0, 2 * kDegree, 17, 0.5 * kDegree, 2}, [&](double roll) {
     const float c = static_cast<float>(std::cos(roll)), s = static_cast<float>(std::sin(roll));
