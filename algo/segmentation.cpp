@@ -215,6 +215,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
   for (uint32_t c = 1; c < comps.size(); ++c)
     if (comps[c].birth_plane < comps[hand].birth_plane) hand = c;
   const float arm_span = opt.min_arm_length * stature / run.spacing.step;
+  const float hand_span = opt.lateral_hand_length * stature / run.spacing.step;
   const float e2z = PlaneBasis::for_direction(dir).e2.z();
   // The arm ends at the plane where a part of the body born well after the hand (not a
   // finger) joins it, or where its cross-section jumps to several times the median it had
@@ -229,7 +230,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     bool joined = false;
     for (uint32_t c = 0; c < comps.size() && !joined; ++c)
       joined = comps[c].birth_plane < k && run.sweep.owner(c, k) == family && run.sweep.owner(c, k - 1) != before &&
-               static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= arm_span;
+               static_cast<float>(comps[c].birth_plane - comps[hand].birth_plane) >= hand_span;
     const float area = run.family_area(k, family);
     bool jumped = false;
     if (arm_areas.size() >= kMinArmPlanes) {

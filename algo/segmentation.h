@@ -42,6 +42,14 @@ struct SegmentationOptions {
   float min_persistence = 0.03f;
   // An arm reaches at least this far (fraction of stature) from its tip to the armpit.
   float min_arm_length = 0.08f;
+  // In the lateral (T-pose) sweep, a part of the body born within this fraction of
+  // stature of the hand's first section is the hand's own (a finger, the thumb); one born
+  // later that joins it is the trunk, and the shoulder boundary. A hand is ~0.108 of
+  // stature long (Winter), a T-pose thumb's tip up to ~0.09 behind the middle finger's: at
+  // 0.08 (min_arm_length) a long hand's thumb (0.083) was taken for the trunk and both
+  // shoulders put at it, 22-25 % off (one of ten 1M-triangle T-poses with every trait).
+  // Default 0.15; the armpit lies 0.3-0.45 of stature from the finger tips.
+  float lateral_hand_length = 0.15f;
   // In the lateral sweep, the trunk is reached when the arm's cross-section grows past
   // this many times its median past the hand (a lateral slice of the trunk is some twenty
   // times an arm's; an upper arm with its deltoid about twice the arm's median). Default

@@ -299,6 +299,26 @@ TEST(Synthetic, TiltedScanGivesTheUprightJoints) {
   }
 }
 
+TEST(Synthetic, LongHandsThumbIsNotTheShoulder) {
+  // A T-pose with fingers (meshed fine enough for them: 600k triangles), a hand 0.109 of
+  // its stature long and a right arm 9 % longer: the lateral sweep met the thumb 0.083 of
+  // stature behind the finger tips, past the 0.08 that told a finger from the trunk, and
+  // put both shoulder boundaries at the thumbs (shoulders 22-25 % off, mean core 5.65 %).
+  // Measured 2026-12-13 with lateral_hand_length: mean core 0.72 %.
+  ArchiveOptions archive;
+  archive.count = 9;
+  archive.seed = 905;
+  archive.body.trait_probability = 1.0f;
+  archive.gen.target_triangles = 600000;
+  const SyntheticBody body = generate_archive_body(archive, 8);
+  ASSERT_TRUE(body.params["body"]["fingers"].get<bool>());
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder}) {
+    EXPECT_EQ(r.segmentation.arm_method[j == Joint::LeftShoulder ? 0 : 1], ArmMethod::Lateral);
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j);
+  }
+}
+
 TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {
   // A cartoon body (head a third of the stature) on bent knees: its legs meet at 23 % of
   // the stature, below the plausible range's old floor of 25 %, and the hips came from the
