@@ -96,7 +96,9 @@ def main():
         centre = [(lo[i] + hi[i]) / 2 for i in range(3)]
         # The soles: the lowest vertices near the ground-truth ankles and not far below them
         # (a speck of the set may float lower).
-        ankles = [gt['joints']['left_ankle'], gt['joints']['right_ankle']]
+        roles = gt.get('semantic', {})  # role -> joint name (real sets name joints their own way)
+        ankles = [gt['joints'][roles.get(r, r.replace('l_', 'left_').replace('r_', 'right_'))]
+                  for r in ('l_ankle', 'r_ankle')]
         near_feet = [k for k in range(len(V))
                      if min(math.hypot(V[k][across[0]] - q[across[0]], V[k][across[1]] - q[across[1]]) for q in ankles) < 0.12 * H
                      and V[k][up] >= min(q[up] for q in ankles) - 0.06 * H]
