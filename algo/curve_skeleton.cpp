@@ -95,6 +95,15 @@ float piece_length(const Polyline& p) {
 // 1.8-2.6 % -> 0.8-1.6 % of stature from the bones.)
 constexpr float kArcShare = 0.25f;  // arcs of one cut ring are of a size; crumbs are not
 
+// A closed isoline piece of fewer points than this circles a vertex or two: a local
+// maximum of the edge-graph distance, where a vertex sticks out farther than its
+// neighbours' spacing (a dense scan's noise). No finger and no shell's rim: it counts
+// neither among the isoline's pieces nor in its size. On the seven real models split to
+// 0.9-1.8M triangles with noise of 0.03 % of their height (scripts/dense_scan.py) such
+// crumbs sent the wrist search past them: 1.63 -> 1.54 % mean core (2026-12-13); the real
+// models as given and the archives of the README unchanged or within 0.07 % better.
+constexpr size_t kCrumbPoints = 8;
+
 SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, uint32_t pieces) {
   SkeletonNode node;
   node.distance = distance;
@@ -147,20 +156,26 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segment
   const std::vector<std::vector<Polyline>> pieces = chain_polylines(sets);
   for (uint32_t k = 0; k < spacing.count; ++k) {
     if (pieces[k].empty()) continue;
-    const Polyline* longest = &pieces[k][0];
-    float best = piece_length(*longest), total = 0;
-    for (const Polyline& p : pieces[k]) {
-      const float len = piece_length(p);
-      total += len;
-      if (len > best) best = len, longest = &p;
+    std::vector<float> length(pieces[k].size());
+    size_t longest_index = 0;
+    for (size_t i = 0; i < pieces[k].size(); ++i) {
+      length[i] = piece_length(pieces[k][i]);
+      if (length[i] > length[longest_index]) longest_index = i;
     }
+    const Polyline* longest = &pieces[k][longest_index];
+    const float best = length[longest_index];
+    float total = 0;
+    uint32_t counted = 0;
+    for (size_t i = 0; i < pieces[k].size(); ++i)
+      if (i == longest_index || !(pieces[k][i].closed && pieces[k][i].points.size() < kCrumbPoints))
+        total += length[i], ++counted;
     std::vector<const Polyline*> main = {longest};
     if (!longest->closed) {
       main.clear();
       for (const Polyline& p : pieces[k])
         if (!p.closed && piece_length(p) >= kArcShare * best) main.push_back(&p);
     }
-    out.nodes.push_back(node_of(main, spacing.value(k), static_cast<uint32_t>(pieces[k].size())));
+    out.nodes.push_back(node_of(main, spacing.value(k), counted));
     out.nodes.back().total_length = total;
   }
   return out;

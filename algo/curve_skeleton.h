@@ -40,7 +40,7 @@ struct SkeletonNode {
   float total_length = 0;        // length of all pieces: the isoline's whole size, so
                                  // five finger rings do not read as one thin wrist
   bool closed = false;           // the main piece is one closed loop
-  uint32_t pieces = 0;           // pieces of the isoline
+  uint32_t pieces = 0;           // pieces of the isoline (crumbs left out, see the .cpp)
   // Centrality: mean and standard deviation of |point - centroid| over the main piece(s).
   float radius_mean = 0, radius_spread = 0;
   // Round: the points' distances from the centre vary by less than `fraction` of their mean.

@@ -225,6 +225,31 @@ TEST(CurveSkeleton, IrregularCapsuleNodesLieNearTheAxis) {
   expect_on_axis(shape, extract_curve_skeleton(in.mesh, in.seg, tbb_engine(), opt), opt);
 }
 
+TEST(CurveSkeleton, NoiseCrumbsAreNoPieces) {
+  // One vertex in 23 pushed out by six edges (a dense scan's noise, where a vertex
+  // sticks out by more than its neighbours' spacing): each is reached later than all its
+  // neighbours, a local maximum of the edge-graph distance, and the isolines between its
+  // neighbours' distance and its own close tiny loops around it, a few points each. They
+  // are no fingers: every isoline of the cylinder is one piece, and its size the ring's.
+  Shape shape = make_capsule();
+  const float edge = 2 * float(kPi) * kRadius / 48;
+  for (uint32_t v = 0; v < shape.tube.mesh.vertex_count(); v += 23) {
+    Vec3& p = shape.tube.mesh.positions[v];
+    if (p.z() > 2 * kRadius && p.z() < 1 - 2 * kRadius) p += 6 * edge * Vec3(p.x(), p.y(), 0).normalized();
+  }
+  const Input in = five_parts(shape);
+  const CurveSkeleton sk = extract_curve_skeleton(in.mesh, in.seg, tbb_engine(), {});
+  const float quarter = float(kPi) / 2 * kRadius;
+  size_t rings = 0;
+  for (const SkeletonNode& node : sk[Part::LeftArm].nodes)
+    if (node.distance > quarter + 0.1f && node.distance < quarter + 0.8f) {
+      ++rings;
+      EXPECT_EQ(node.pieces, 1u) << node.distance;
+      EXPECT_NEAR(node.total_length, node.perimeter, 1e-6f) << node.distance;
+    }
+  EXPECT_GT(rings, 30u);
+}
+
 TEST(CurveSkeleton, BentTubeNodesFollowTheArc) {
   // On the bend the geodesic front runs ahead on the inner side, so an isoline is a
   // tilted loop, not a cross-section; its centroid still stays close to the arc (the
