@@ -101,7 +101,7 @@ constexpr float kArcShare = 0.25f;  // arcs of one cut ring are of a size; crumb
 // neither among the isoline's pieces nor in its size. On the seven real models split to
 // 0.9-1.8M triangles with noise of 0.03 % of their height (scripts/dense_scan.py) such
 // crumbs sent the wrist search past them: 1.63 -> 1.54 % mean core (2026-12-13); the real
-// models as given and the archives of the README unchanged or within 0.07 % better.
+// set's score as before, the README's archives the same or up to 0.07 % better.
 constexpr size_t kCrumbPoints = 8;
 
 SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, uint32_t pieces) {
@@ -172,8 +172,8 @@ PartSkeleton part_skeleton(const Mesh& mesh, const Csr& adjacency, const Segment
     std::vector<const Polyline*> main = {longest};
     if (!longest->closed) {
       main.clear();
-      for (const Polyline& p : pieces[k])
-        if (!p.closed && piece_length(p) >= kArcShare * best) main.push_back(&p);
+      for (size_t i = 0; i < pieces[k].size(); ++i)
+        if (!pieces[k][i].closed && length[i] >= kArcShare * best) main.push_back(&pieces[k][i]);
     }
     out.nodes.push_back(node_of(main, spacing.value(k), counted));
     out.nodes.back().total_length = total;

@@ -37,8 +37,9 @@ struct SkeletonNode {
   Vec3 position = Vec3::Zero();  // centroid of the main isoline piece(s) (canonical frame)
   float distance = 0;            // geodesic distance of the isoline from the end point
   float perimeter = 0;           // length of the main piece(s) (closed or not)
-  float total_length = 0;        // length of all pieces: the isoline's whole size, so
-                                 // five finger rings do not read as one thin wrist
+  float total_length = 0;        // length of all pieces (crumbs left out): the isoline's
+                                 // whole size, so five finger rings do not read as one
+                                 // thin wrist
   bool closed = false;           // the main piece is one closed loop
   uint32_t pieces = 0;           // pieces of the isoline (crumbs left out, see the .cpp)
   // Centrality: mean and standard deviation of |point - centroid| over the main piece(s).
