@@ -1,11 +1,12 @@
 #include "algo/ground_plane.h"
 
+#include "core/line_fit.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -102,29 +103,20 @@ Sample sample_faces(const Mesh& mesh, uint32_t size) {
 // Averaged normals tilt a plane by tenths of a degree (a noisy floor's normals cut by
 // their cell), which at 2 m from the middle of a floor is already more than the tolerance.
 void fit_plane(const Mesh& mesh, const Sample& sample, float min_cos, float tolerance, Vec3& normal, float& offset) {
+  std::vector<Vec3> corners;
+  std::vector<double> weights;
   for (int pass = 0; pass < 2; ++pass) {
-    auto near = [&](const Face& f) {
-      return std::abs(f.normal.dot(normal)) >= min_cos && std::abs(normal.dot(f.centroid) - offset) <= 3 * tolerance;
-    };
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double weight = 0;
+    corners.clear(), weights.clear();
     for (const auto& [t, f] : sample)
-      if (near(f))
-        for (uint32_t v : mesh.triangles[t]) mean += f.area * mesh.positions[v].cast<double>(), weight += f.area;
-    if (!(weight > 0)) return;
-    mean /= weight;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& [t, f] : sample)
-      if (near(f))
-        for (uint32_t v : mesh.triangles[t]) {
-          const Eigen::Vector3d d = mesh.positions[v].cast<double>() - mean;
-          cov += f.area * d * d.transpose();
-        }
-    Vec3 fitted = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0).cast<float>();
+      if (std::abs(f.normal.dot(normal)) >= min_cos && std::abs(normal.dot(f.centroid) - offset) <= 3 * tolerance)
+        for (uint32_t v : mesh.triangles[t]) corners.push_back(mesh.positions[v]), weights.push_back(f.area);
+    const PointSpread<double> s = point_spread<double>(corners, weights);
+    if (!(s.weight > 0)) return;
+    Vec3 fitted = s.axes.col(0).cast<float>();  // the least spread: the plane's normal
     if (!fitted.allFinite()) return;
     if (fitted.dot(normal) < 0) fitted = -fitted;
     normal = fitted;
-    offset = static_cast<float>(normal.cast<double>().dot(mean));
+    offset = static_cast<float>(normal.cast<double>().dot(s.mean));
   }
 }
 

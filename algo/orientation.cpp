@@ -2,6 +2,7 @@
 
 #include "algo/cross_sections.h"
 #include "core/error.h"
+#include "core/line_fit.h"
 #include "core/radix_sort.h"
 
 #include <tbb/parallel_for.h>
@@ -439,21 +440,13 @@ struct PrincipalAxes {
 };
 
 PrincipalAxes principal_axes(const std::vector<Vec3>& pts) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Vec3& p : pts) mean += p.cast<double>();
-  mean /= static_cast<double>(std::max<size_t>(1, pts.size()));
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : pts) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
-    cov += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending
+  const PointSpread<double> s = point_spread<double>(pts);  // eigenvalues ascending
   PrincipalAxes out;
-  out.axes.row(0) = eig.eigenvectors().col(2).cast<float>().transpose();
-  out.axes.row(1) = eig.eigenvectors().col(1).cast<float>().transpose();
+  out.axes.row(0) = s.axes.col(2).cast<float>().transpose();
+  out.axes.row(1) = s.axes.col(1).cast<float>().transpose();
   out.axes.row(2) = out.axes.row(0).cross(out.axes.row(1));
-  out.variance = eig.eigenvalues().reverse().cast<float>() / static_cast<float>(std::max<size_t>(1, pts.size()));
-  out.mean = mean.cast<float>();
+  out.variance = s.eigenvalues.reverse().cast<float>() / static_cast<float>(std::max<size_t>(1, pts.size()));
+  out.mean = s.mean.cast<float>();
   return out;
 }
 

@@ -1,8 +1,12 @@
-// A straight line fitted to points: their mean and principal axis (least squares of the
-// perpendicular distances). Used where a limb's axis is read from its curve-skeleton nodes.
+// Fits to points: the weighted mean and scatter of a point set with its eigen-
+// decomposition (what a body's principal axes, a plane of best fit and a line of best
+// fit are read from), and the straight line through points (least squares of the
+// perpendicular distances; a limb's axis read from its curve-skeleton nodes).
 #pragma once
 
 #include "core/mesh.h"
+
+#include <Eigen/Core>
 
 #include <optional>
 #include <span>
@@ -23,6 +27,26 @@ struct Line {
   // Orthogonal projection of p onto the line.
   Vec3 project(const Vec3& p) const { return point + (p - point).dot(dir) * dir; }
 };
+
+// The weighted mean of points and their scatter, sum of w (p - mean)(p - mean)^T, with its
+// eigen-decomposition, in Scalar (float or double) arithmetic. Two passes over the points
+// (mean, then scatter about it), not one of sums of p p^T, which loses the spread of
+// points far from the origin to rounding.
+template <typename Scalar>
+struct PointSpread {
+  using Vector = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix = Eigen::Matrix<Scalar, 3, 3>;
+  Vector mean = Vector::Zero();
+  Scalar weight = 0;                   // sum of the weights (the count when unweighted)
+  Matrix scatter = Matrix::Zero();
+  Vector eigenvalues = Vector::Zero();  // of the scatter, ascending
+  Matrix axes = Matrix::Identity();     // columns: the matching unit eigenvectors
+};
+
+// `weights`: one per point, or empty for 1 each. No points (or weights summing to 0 or
+// less): weight 0 and a zero mean and scatter.
+template <typename Scalar>
+PointSpread<Scalar> point_spread(std::span<const Vec3> points, std::span<const Scalar> weights = {});
 
 // The principal-axis line of `points`; nullopt for fewer than two points or when they all
 // coincide (no direction).
