@@ -106,12 +106,18 @@ TEST(Synthetic, MixedSetWithArtefactsAccuracy) {
   EXPECT_LE(summary["mean_core"].get<double>(), 2.0) << summary.dump();
 }
 
+// Mean distance of `a`'s joints from `b`'s turned by `turn`, over `stature`.
+float mean_joint_distance(const JointPositions& a, const JointPositions& b, float stature,
+                          const Eigen::Matrix3f& turn = Eigen::Matrix3f::Identity()) {
+  float sum = 0;
+  for (int j = 0; j < kJointCount; ++j) sum += (a.position[j] - turn * b.position[j]).norm();
+  return sum / static_cast<float>(kJointCount) / stature;
+}
+
 // Mean joint error of an extraction against the generator's joints, in stature (the
 // mixed sets measure about 0.011).
 float mean_joint_error(const SyntheticBody& body, const ExtractResult& r) {
-  float sum = 0;
-  for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - body.joints.position[j]).norm();
-  return sum / static_cast<float>(kJointCount) / r.frame.stature;
+  return mean_joint_distance(r.joints, body.joints, r.frame.stature);
 }
 
 TEST(Synthetic, TPoseWiderThanTallIsReadUpright) {
@@ -247,9 +253,7 @@ TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
     const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
     EXPECT_NE(r.frame.up_source.find("rolled"), std::string::npos) << r.frame.up_source;
     EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), 1.0f);
-    float sum = 0;
-    for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - turn * upright.joints.position[j]).norm();
-    const float mean = sum / static_cast<float>(kJointCount) / upright.frame.stature;
+    const float mean = mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn);
     RecordProperty("pose_" + std::to_string(static_cast<int>(pose)) + "_mean_joint_shift", std::to_string(mean));
     EXPECT_LT(mean, 0.01f) << static_cast<int>(pose);
   }
@@ -291,9 +295,7 @@ TEST(Synthetic, TiltedScanGivesTheUprightJoints) {
     for (Vec3& p : tilted.positions) p = turn * p;
     const ExtractResult r = extract_skeleton(tilted, test::tbb_engine());
     EXPECT_NE(r.frame.up_source.find("tilted"), std::string::npos) << r.frame.up_source;
-    float sum = 0;
-    for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - turn * upright.joints.position[j]).norm();
-    const float mean = sum / static_cast<float>(kJointCount) / upright.frame.stature;
+    const float mean = mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn);
     RecordProperty("tilt_" + std::to_string(static_cast<int>(degrees)) + "_mean_joint_shift", std::to_string(mean));
     EXPECT_LT(mean, 0.01f) << degrees << " degrees";
   }
