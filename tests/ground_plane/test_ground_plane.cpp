@@ -31,6 +31,13 @@ Mesh body_on_floor(bool flip) {
   return m;
 }
 
+// body_on_floor with the floor's heights off by up to 5 mm (its vertices follow the box's 8).
+Mesh noisy_body_on_floor() {
+  Mesh m = body_on_floor(false);
+  for (uint32_t v = 8; v < 8 + 21 * 21; ++v) m.positions[v].z() = 0.005f * std::sin(37.0f * static_cast<float>(v));
+  return m;
+}
+
 TEST(GroundPlane, FloorFusedToTheBodyIsFoundWithItsNormalTowardsIt) {
   for (bool flip : {false, true}) {
     const Mesh m = body_on_floor(flip);
@@ -80,8 +87,7 @@ TEST(GroundPlane, NoisyFloorIsFound) {
   // The floor's heights off by up to 5 mm (a scanner's noise; the tolerance is ~6.7 mm
   // here), its triangles tilted by up to ~6 degrees: the plane is found level, and the
   // floor triangles that miss it count for no side.
-  Mesh m = body_on_floor(false);
-  for (uint32_t v = 8; v < 8 + 21 * 21; ++v) m.positions[v].z() = 0.005f * std::sin(37.0f * static_cast<float>(v));
+  Mesh m = noisy_body_on_floor();
   const std::optional<GroundPlane> g = find_ground_plane(m);
   ASSERT_TRUE(g.has_value());
   EXPECT_NEAR(g->normal.z(), 1.0f, 1e-3f);
@@ -92,8 +98,7 @@ TEST(GroundPlane, TurnedNoisyFloorIsFoundWhole) {
   // The noisy floor turned 35 degrees: averaged normals, cut by their direction cell,
   // leaned the plane by tenths of a degree and a third of the floor was left (measured on
   // a 2.5 m floor); the fitted plane takes it all.
-  Mesh m = body_on_floor(false);
-  for (uint32_t v = 8; v < 8 + 21 * 21; ++v) m.positions[v].z() = 0.005f * std::sin(37.0f * static_cast<float>(v));
+  Mesh m = noisy_body_on_floor();
   const Eigen::Matrix3f turn = Eigen::AngleAxisf(0.61f, Vec3(1, 0.2f, 0.7f).normalized()).toRotationMatrix();
   for (Vec3& p : m.positions) p = turn * p;
   const std::optional<GroundPlane> g = find_ground_plane(m);
