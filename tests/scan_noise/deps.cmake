@@ -1,0 +1,1 @@
+set(TEST_DEPS bodyskel_algo)
