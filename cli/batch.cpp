@@ -25,6 +25,7 @@ struct BatchArgs {
   uint32_t isolines = 60;
   bool resume = false;
   bool no_glb = false, no_dae = false, no_bvh = false, no_svg = false, debug = false, quiet = false;
+  bool no_smoothing = false;
 };
 
 // "FAILED <message>", with the input named once (InputError messages start with it).
@@ -86,6 +87,7 @@ void run(const BatchArgs& a) {
   }
   opt.extract.segmentation.planes = a.planes;
   opt.extract.skeleton.isolines = a.isolines;
+  if (a.no_smoothing) opt.extract.scan_noise.radius = 0;
   opt.outputs.glb = !a.no_glb;
   opt.outputs.dae = !a.no_dae;
   opt.outputs.bvh = !a.no_bvh;
@@ -141,6 +143,7 @@ void add_batch_command(CLI::App& app) {
   cmd->add_option("--planes", args->planes, "Horizontal slicing planes")->check(CLI::Range(20u, 2000u))->capture_default_str();
   cmd->add_option("--isolines", args->isolines, "Geodesic isolines per body part")->check(CLI::Range(8u, 1000u))->capture_default_str();
   cmd->add_option("--names", args->names, "Joint names in the rigged files")->check(CLI::IsMember({"bodyskel", "mixamo", "smpl"}))->capture_default_str();
+  cmd->add_flag("--no-smoothing", args->no_smoothing, "Do not smooth a dense scan's noise before measuring it");
   cmd->add_flag("--no-glb", args->no_glb, "Do not write the rigged glTF binaries");
   cmd->add_flag("--no-dae", args->no_dae, "Do not write the rigged Collada files");
   cmd->add_flag("--no-bvh", args->no_bvh, "Do not write the BVH skeletons");

@@ -25,6 +25,7 @@ struct ExtractArgs {
   uint32_t planes = 100;
   uint32_t isolines = 60;
   bool no_glb = false, no_dae = false, no_bvh = false, no_svg = false, debug = false, quiet = false;
+  bool no_smoothing = false;
 };
 
 std::optional<HeightAssist> parse_height(const std::string& text) {
@@ -64,6 +65,7 @@ void run_extract(const ExtractArgs& a) {
   opt.hip_height = parse_height(a.hip_height);
   opt.segmentation.planes = a.planes;
   opt.skeleton.isolines = a.isolines;
+  if (a.no_smoothing) opt.scan_noise.radius = 0;
   Mesh mesh;
   if (a.input.empty()) {
     // No input: a generated sample body, so a newcomer sees the whole job run.
@@ -115,6 +117,7 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--planes", args->planes, "Horizontal slicing planes")->check(CLI::Range(20u, 2000u))->capture_default_str();
   cmd->add_option("--isolines", args->isolines, "Geodesic isolines per body part")->check(CLI::Range(8u, 1000u))->capture_default_str();
   cmd->add_option("--names", args->names, "Joint names in the rigged files")->check(CLI::IsMember({"bodyskel", "mixamo", "smpl"}))->capture_default_str();
+  cmd->add_flag("--no-smoothing", args->no_smoothing, "Do not smooth a dense scan's noise before measuring it");
   cmd->add_flag("--no-glb", args->no_glb, "Do not write the rigged glTF binary");
   cmd->add_flag("--no-dae", args->no_dae, "Do not write the rigged Collada file");
   cmd->add_flag("--no-bvh", args->no_bvh, "Do not write the BVH skeleton");

@@ -3,6 +3,7 @@
 #include "algo/inside_test.h"
 #include "algo/limb_flesh.h"
 #include "algo/mesh_bvh.h"
+#include "algo/scan_noise.h"
 #include "algo/specks.h"
 
 #include <chrono>
@@ -73,8 +74,14 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   OrientationOptions orientation = opt.orientation;
   if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;
   r.frame = find_body_frame(body, engine, orientation);
-  const Mesh canonical = canonical_copy(body, r.frame);
+  Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");
+
+  // One adjacency for the smoothing, the labels and the five part graphs (smoothing moves
+  // vertices, not edges).
+  const Csr adjacency = vertex_adjacency(canonical);
+  r.scan_smoothed = smooth_scan_noise(canonical, adjacency, r.frame.stature, opt.scan_noise);
+  clock.lap("smoothing");
 
   SegmentationOptions seg_opt = opt.segmentation;
   JointOptions joint_opt = opt.joints;
@@ -83,7 +90,6 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
                                              : opt.hip_height->value / r.frame.stature;
     seg_opt.hip_height = joint_opt.hip_height = f;
   }
-  const Csr adjacency = vertex_adjacency(canonical);  // once, for the labels and the five part graphs
   r.segmentation = segment_body(canonical, adjacency, r.frame.stature, engine, seg_opt);
   clock.lap("segmentation");
 

@@ -6,6 +6,7 @@
 #include "algo/joints.h"
 #include "algo/level_sets.h"
 #include "algo/orientation.h"
+#include "algo/scan_noise.h"
 #include "algo/segmentation.h"
 #include "core/mesh.h"
 #include "core/skeleton_types.h"
@@ -26,6 +27,7 @@ struct HeightAssist {
 
 struct ExtractOptions {
   OrientationOptions orientation;
+  ScanNoiseOptions scan_noise;  // dense scans only; radius 0 turns it off
   SegmentationOptions segmentation;
   CurveSkeletonOptions skeleton;
   JointOptions joints;
@@ -49,6 +51,7 @@ struct ExtractResult {
   std::vector<std::string> warnings;
   std::vector<StageTiming> timings;
   int bones_outside = 0;
+  bool scan_smoothed = false;    // a dense scan, its noise smoothed (algo/scan_noise)
   std::vector<std::vector<Vec3>> skeleton_polylines() const;  // input coordinates
 };
 

@@ -118,6 +118,7 @@ nlohmann::json joints_json(const Mesh& mesh, const ExtractResult& r) {
             {"stature", r.frame.stature}}},
           {"source", mesh.meta.source_path},
           {"bones_outside", r.bones_outside},
+          {"scan_smoothed", r.scan_smoothed},
           {"warnings", r.warnings},
           {"timings", timings}};
 }

@@ -198,7 +198,7 @@ TEST(RunBatch, GoodInputsSucceedAndEachBadOneFailsAlone) {
     const nlohmann::json& j = r.items.at(good);
     EXPECT_EQ(j["status"], "ok") << good << ": " << j.dump();
     EXPECT_GT(j["triangles"].get<uint32_t>(), 5000u);
-    for (const char* stage : {"load", "orientation", "segmentation", "curve_skeleton", "joints", "outputs"})
+    for (const char* stage : {"load", "orientation", "smoothing", "segmentation", "curve_skeleton", "joints", "outputs"})
       EXPECT_TRUE(j["timings"].contains(stage)) << good << " lacks the timing of " << stage;
     EXPECT_TRUE(j["warnings"].is_array());
   }

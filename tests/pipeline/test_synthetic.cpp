@@ -321,6 +321,36 @@ TEST(Synthetic, LongHandsThumbIsNotTheShoulder) {
   }
 }
 
+TEST(Synthetic, DenseNoisyScansMeasureAsTheCleanBodies) {
+  // 600k triangles (edges ~0.15 % of stature) under the generator's noise (0.1 % along the
+  // normals): finer than the noise, the surface zigzags and the lengths the method measures
+  // grow with the density (algo/scan_noise). Measured 2026-12-13, mean joint error over
+  // these six, without -> with the smoothing: clean 1.14 -> 1.05 %, noisy 1.18 -> 1.07 %;
+  // noisy against clean, body by body, without it up to +0.31 % (a T-pose), with it up to
+  // +0.09 % (an A-pose).
+  double clean_sum = 0, noisy_sum = 0;
+  int bodies = 0;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+    for (uint64_t seed : {3u, 5u}) {
+      RandomBodyOptions options;
+      options.pose = pose;
+      const BodyParams params = random_body_params(seed, options);
+      GenOptions gen;
+      gen.target_triangles = 600000;
+      const SyntheticBody clean = generate_body(params, gen);
+      gen.artefacts.noise = true;
+      const SyntheticBody noisy = generate_body(params, gen);
+      const ExtractResult rc = extract_skeleton(clean.mesh, test::tbb_engine());
+      const ExtractResult rn = extract_skeleton(noisy.mesh, test::tbb_engine());
+      EXPECT_TRUE(rn.scan_smoothed);
+      const float ec = mean_joint_error(clean, rc), en = mean_joint_error(noisy, rn);
+      EXPECT_LE(en, ec + 0.0015f) << "pose " << static_cast<int>(pose) << " seed " << seed;
+      clean_sum += ec, noisy_sum += en, ++bodies;
+    }
+  }
+  EXPECT_LE(noisy_sum / bodies, 0.0112) << "clean " << clean_sum / bodies;
+}
+
 TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {
   // A cartoon body (head a third of the stature) on bent knees: its legs meet at 23 % of
   // the stature, below the plausible range's old floor of 25 %, and the hips came from the
