@@ -195,12 +195,21 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
 }
 
 struct LateralBoundary {
-  float x = 0;               // canonical x of the shoulder boundary plane
-  float z_lo = 0, z_hi = 0;  // height range of the arm's cross-section just outside it
+  float x = 0;          // canonical x of the shoulder boundary plane
+  float underside = 0;  // height of the arm's underside just outside it
 };
 
 // Planes past the hand before the lateral sweep tests for the trunk's jump in area.
 constexpr size_t kMinArmPlanes = 3;
+// The arm's underside is its lowest point on the plane just outside the boundary, unless
+// that lies more than kUndersideJump (fraction of stature, about an arm's radius) from the
+// median of the last kUndersidePlanes planes: then that plane's arm region took in a loop
+// of a clothing shell or a torn armpit hanging below the arm (seen 0.1 H low), or lost its
+// lower side to a hole, and the median stands. The median itself is not the underside:
+// towards the trunk the arm flares into the armpit, and the last plane reaches about 1 %
+// of stature lower.
+constexpr uint32_t kUndersidePlanes = 3;
+constexpr float kUndersideJump = 0.03f;
 
 // Lateral sweep from one side's extreme inward: the plane where the hand's component is
 // joined by a part of the body born well after it (not a finger) is the shoulder
@@ -245,21 +254,26 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
       if (past_hand) arm_areas.push_back(area);
       continue;
     }
-    LateralBoundary b;
-    const float value = run.spacing.value(k);
-    b.x = side == kRight ? -value : value;
-    // The arm's regions on the plane before (in-plane axes (y, z) for x slices).
-    b.z_lo = std::numeric_limits<float>::infinity();
-    b.z_hi = -b.z_lo;
-    const PlaneSection& prev = run.planes[k - 1];
-    for (size_t j = 0; j < prev.regions.size(); ++j) {
-      if (!run.of_family(k - 1, j, before)) continue;
-      // e2 is +z or -z depending on the sweep's direction.
-      const float lo = prev.regions[j].lo.y() * e2z, hi = prev.regions[j].hi.y() * e2z;
-      b.z_lo = std::min({b.z_lo, lo, hi}), b.z_hi = std::max({b.z_hi, lo, hi});
+    // The arm's regions on the planes before (in-plane axes (y, z) for x slices).
+    std::vector<float> lows;
+    for (uint32_t i = k - 1; i > comps[hand].birth_plane && lows.size() < kUndersidePlanes; --i) {
+      const uint32_t arm = run.sweep.owner(hand, i);
+      float low = std::numeric_limits<float>::infinity();
+      for (size_t j = 0; j < run.planes[i].regions.size(); ++j)
+        if (run.of_family(i, j, arm)) {
+          // e2 is +z or -z depending on the sweep's direction.
+          const Region& region = run.planes[i].regions[j];
+          low = std::min({low, region.lo.y() * e2z, region.hi.y() * e2z});
+        }
+      if (low < std::numeric_limits<float>::infinity()) lows.push_back(low);
     }
-    if (b.z_lo > b.z_hi) return std::nullopt;
-    return b;
+    if (lows.empty()) return std::nullopt;
+    const float last = lows.front();
+    std::nth_element(lows.begin(), lows.begin() + static_cast<long>(lows.size() / 2), lows.end());
+    const float median = lows[lows.size() / 2];
+    const float value = run.spacing.value(k);
+    return LateralBoundary{side == kRight ? -value : value,
+                           std::abs(last - median) > kUndersideJump * stature ? median : last};
   }
   return std::nullopt;
 }
@@ -388,7 +402,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
     seg.arm_method[side] = ArmMethod::Lateral;
     seg.shoulder_boundary_x[side] = boundary->x;
-    seg.armpit_z[side] = boundary->z_lo;
+    seg.armpit_z[side] = boundary->underside;
   }
 
   // Where a lateral (T-pose) arm is: beyond its shoulder boundary, down to just below the

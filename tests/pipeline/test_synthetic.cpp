@@ -390,6 +390,33 @@ TEST(Synthetic, TPoseShouldersUnderClothesShells) {
   expect_shoulders_under_shells(Pose::T, {11u, 8u}, 0.03f);
 }
 
+TEST(Synthetic, TPoseArmUndersideIgnoresOnePlaneOfShells) {
+  // Every artefact at 300k triangles: on the plane just outside the shoulder boundary the
+  // arm's region took in a clothing shell's loops hanging below the arm (seeds 8 and 11)
+  // or lost its lower side (seed 101's left arm), and that plane alone gave the arm's
+  // underside: 0.64-0.67 H on one side against 0.75-0.76 H on the other and on the clean
+  // body, which moved the chest (at the undersides' mean height) by 5 % of stature. The
+  // clean bodies' undersides: 0.742-0.758 H; with every artefact now within 0.016 H of them
+  // and 0.004 H of the other side (2026-12-24).
+  for (uint64_t seed : {8u, 11u, 101u}) {
+    const BodyParams params = random_body_params(seed, RandomBodyOptions{.pose = Pose::T});
+    GenOptions gen;
+    gen.target_triangles = 300000;
+    const ExtractResult clean = extract_skeleton(generate_body(params, gen).mesh, test::tbb_engine());
+    gen.artefacts = Artefacts::all();
+    gen.artefacts.duplicate_vertices = false;
+    const ExtractResult r = extract_skeleton(generate_body(params, gen).mesh, test::tbb_engine());
+    const float stature = r.frame.stature;
+    for (int side : {0, 1}) {
+      ASSERT_EQ(r.segmentation.arm_method[side], ArmMethod::Lateral) << "seed " << seed;
+      EXPECT_NEAR(r.segmentation.armpit_z[side] / stature, clean.segmentation.armpit_z[side] / clean.frame.stature,
+                  0.02f)
+          << "seed " << seed << " side " << side;
+    }
+    EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.02f * stature) << "seed " << seed;
+  }
+}
+
 TEST(Synthetic, LimbEndsUnderClothingRimsKeepTheirPart) {
   // Bodies of every-artefact sweep archives (30 bodies of 30k triangles each) where planes
   // along the rims of clothing shells cut a limb's sections to crumbs: the vertical sweep
