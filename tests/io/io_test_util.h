@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -20,9 +21,12 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::path(testing::TempDir()) /
-           ("bodyskel_io_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
+    std::string name = "bodyskel_io_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+                       std::to_string(::getpid());
+    // Parameterised tests' names hold '/' ("Formats/RoundTrip"): one folder, not a tree
+    // whose parents would outlive the test.
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = std::filesystem::path(testing::TempDir()) / name;
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
