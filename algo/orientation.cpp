@@ -480,6 +480,16 @@ PrincipalAxes body_axes(const std::vector<Vec3>& pts) {
 // the seven real models and 240 generated bodies (2026-12-13).
 constexpr float kLengthOverWidth = 1.5f;
 
+// The body's forward lean, radians: the angle at the centre of its shins' section between
+// up and the body's centre (the mean of its surface points), in the plane of up and
+// forward (both unit).
+double balance_lean(const std::vector<Vec3>& pts, const Vec3& shins, const Vec3& up, const Vec3& forward) {
+  Vec3d centre = Vec3d::Zero();
+  for (const Vec3& p : pts) centre += p.cast<double>();
+  const Vec3 v = (centre / static_cast<double>(std::max<size_t>(pts.size(), 1))).cast<float>() - shins;
+  return std::atan2(v.dot(forward), v.dot(up));
+}
+
 // Up for a body whose principal axes are tilted off the input's: detect_up on a copy
 // turned onto those axes (so its axis-aligned slices and extents see the body upright),
 // turned back.
@@ -579,17 +589,31 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   }
   frame.stature = hi - lo;
 
-  Vec3 forward = up.cross(lateral);
+  Vec3 forward = up.cross(lateral).normalized();
+  // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
+  const float h = frame.stature;
+  const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
   if (opt.forward) {
     frame.forward_source = "override";
   } else {
-    // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
-    const float h = frame.stature;
-    const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
     if ((feet - shins).dot(forward) < 0) forward = -forward;
     frame.forward_source = "feet";
   }
-  frame.forward = forward.normalized();
+  // A standing body's centre above its feet (OrientationOptions::balance_max_deg).
+  if (!opt.up && !on_floor && has_length) {
+    const double turn = balance_lean(pts, shins, up, forward) - opt.balance_nominal_deg * kDegree;
+    if (std::abs(turn) > opt.balance_max_deg * kDegree) {
+      const float c = static_cast<float>(std::cos(turn)), s = static_cast<float>(std::sin(turn));
+      const Vec3 turned_up = (c * up + s * forward).normalized();
+      forward = (c * forward - s * up).normalized();
+      up = turned_up;
+      frame.up = nearest_axis(up);
+      frame.up_source += ", balanced";
+      std::tie(lo, hi) = span_along(mesh, up);
+      frame.stature = hi - lo;
+    }
+  }
+  frame.forward = forward;
   frame.left = up.cross(frame.forward);
   frame.rotation.row(0) = -frame.left.transpose();
   frame.rotation.row(1) = frame.forward.transpose();

@@ -57,6 +57,24 @@ struct OrientationOptions {
   // forward. 30 degrees: a wall's normal lies square to up. Default: none.
   std::optional<Vec3> floor_normal;
   float floor_max_deg = 30.0f;
+  // A detected up not taken from a floor turns about the lateral axis when the body's
+  // centre (the mean of its surface voxels) leans more than balance_max_deg forward or back
+  // of balance_nominal_deg over the centre of its shins' section (at 0.1 of stature): a
+  // standing body keeps its centre above its feet, which the mirror plane (a forward lean
+  // is as symmetric as upright) and the principal axes (they lean 0-12 degrees on upright
+  // bodies) cannot see. It turns to the nominal lean. Measured 2026-12-24: upright bodies
+  // lean -1.1 to 5.4 degrees on the seven real models (ninja 5.4, q_adventurer -1.1, the
+  // MakeHuman ones 1.3-3.4; the same as dense scans) and -0.5 to 3.4 on 220 generated ones
+  // (every pose, trait, artefact and frame; median 0.7); 20 generated bodies leaned 8
+  // degrees forward / back of their input's up read 7.8-9.1 / -8.1 to -6.7 (and one of
+  // each, read as tilted on its principal axes, 1.1 / 1.3). Without a floor those had lost
+  // 0.15 / 0.01 % of mean core error (1.16 -> 1.31 / 1.17 %), the six y-up real models
+  // leaned 8 forward / 8 back / 10 forward 0.01 / 0.21 / 0.14 % (ninja leaned back 2.68 ->
+  // 3.48 %); turned: 1.16 / 1.14 % and 1.19 / 1.20 / 1.23 % (upright 1.24 %). Defaults 6
+  // and 1: no upright body above turns (the nearest, ninja, 1.6 degrees short); a lean
+  // under ~6 degrees stays.
+  float balance_max_deg = 6.0f;
+  float balance_nominal_deg = 1.0f;
 };
 
 struct BodyFrame {
@@ -72,7 +90,8 @@ struct BodyFrame {
   float stature = 0.0f;   // extent along up, input units
   std::string up_source;       // "override", "geometry", "file"; ", tilted" appended off-axis,
                                // ", rolled" when turned by the mirror plane's roll,
-                               // ", floor" when taken from floor_normal
+                               // ", floor" when taken from floor_normal, ", balanced" when
+                               // turned by the balance check (balance_max_deg)
   std::string forward_source;  // "override", "feet"
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }

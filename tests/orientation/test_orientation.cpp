@@ -244,11 +244,14 @@ TEST(Floor, ItsNormalNearUpIsUp) {
   const Model& model = kModels[0];  // mh_male: up +y, forward +z
   const Mesh* original = load(model);
   if (!original) GTEST_SKIP() << model_path(model) << " not found";
-  // Leaning 7 degrees forward: the input's axis stands, the mirror plane cannot see it.
+  // Leaning 7 degrees forward: the input's axis stands, the mirror plane cannot see it;
+  // the balance check turns it to the nominal lean, 2.2 degrees off the true up (upright,
+  // this model's centre leans 3.4 degrees ahead of its shins); the floor gives it exactly.
   const Eigen::Matrix3f rot = test::rotation_deg(7, model.left);
   const Mesh mesh = transformed(*original, rot, 1.0f, Vec3::Zero());
   const BodyFrame plain = find_body_frame(mesh, tbb_engine());
-  EXPECT_EQ(plain.up_source, "geometry");
+  EXPECT_EQ(plain.up_source, "geometry, balanced");
+  EXPECT_LT(test::degrees_between(plain.rotation.row(2).transpose(), rot * model.up), 3.0f);
   OrientationOptions opt;
   opt.floor_normal = -2.0f * (rot * model.up);  // any length, either sign
   const BodyFrame f = find_body_frame(mesh, tbb_engine(), opt);
@@ -258,7 +261,7 @@ TEST(Floor, ItsNormalNearUpIsUp) {
   EXPECT_LT(test::degrees_between(f.forward, rot * model.forward), 5.0f);
   // A wall's normal (square to up) is not the floor's; an up override wins over a floor.
   opt.floor_normal = rot * model.forward;
-  EXPECT_EQ(find_body_frame(mesh, tbb_engine(), opt).up_source, "geometry");
+  EXPECT_EQ(find_body_frame(mesh, tbb_engine(), opt).up_source, "geometry, balanced");
   opt.floor_normal = rot * model.up;
   opt.up = SignedAxis{Axis::Y, 1};
   const BodyFrame forced = find_body_frame(mesh, tbb_engine(), opt);

@@ -236,6 +236,33 @@ TEST(Synthetic, FloorUnderAForwardLeanGivesUpExactly) {
   expect_same_joints(r, upright, 0.001f, turn);
 }
 
+TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
+  // Leaning 8 degrees forward or back of the input's up axis, no floor: within
+  // axis_snap_deg, so up was that axis, and nothing else saw the lean (the mirror plane
+  // is as symmetric). The body's centre then lies 8 degrees off its shins; the balance
+  // check turns up. Measured 2026-12-24 over 20 bodies: mean core 1.31 / 1.17 % leaning
+  // forward / back -> 1.16 / 1.14 % (upright 1.16 %); on these six, up within 1.0 degree
+  // of the true up and the mean joint within 0.25 % of stature of the upright extraction's.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+    const SyntheticBody body = generate_body(random_body_params(5, RandomBodyOptions{.pose = pose}), gen);
+    const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_EQ(upright.frame.up_source.find("balanced"), std::string::npos) << upright.frame.up_source;
+    const Vec3 lateral = body.up.vector().cross(body.forward);
+    for (float degrees : {8.0f, -8.0f}) {
+      const Eigen::Matrix3f turn = test::rotation_deg(degrees, lateral);
+      Mesh leaning = body.mesh;
+      for (Vec3& p : leaning.positions) p = turn * p;
+      const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
+      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + ", " + std::to_string(degrees) + " degrees");
+      EXPECT_NE(r.frame.up_source.find("balanced"), std::string::npos) << r.frame.up_source;
+      EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), 1.5f);
+      EXPECT_LT(mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn), 0.005f);
+    }
+  }
+}
+
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
   // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
