@@ -480,6 +480,13 @@ PrincipalAxes body_axes(const std::vector<Vec3>& pts) {
 // the seven real models and 240 generated bodies (2026-12-13).
 constexpr float kLengthOverWidth = 1.5f;
 
+// How far (fraction of stature) the feet's section centre must lie ahead of the shins' to
+// show the facing direction. Measured 2026-12-24: 0.023-0.036 on the seven real models (the
+// same as dense scans), 0.019-0.045 on 220 generated bodies (every pose, trait, artefact
+// and frame); with the soles cut off 2-6 % of stature up (scanners that lose the feet at
+// the floor), 0.002-0.007, and 2 of 10 such bodies came out facing backwards.
+constexpr float kFeetAheadMin = 0.012f;
+
 // The body's forward lean, radians: the angle at the centre of its shins' section between
 // up and the body's centre (the mean of its surface points), in the plane of up and
 // forward (both unit).
@@ -596,8 +603,10 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   if (opt.forward) {
     frame.forward_source = "override";
   } else {
-    if ((feet - shins).dot(forward) < 0) forward = -forward;
+    const float ahead = (feet - shins).dot(forward);
+    if (ahead < 0) forward = -forward;
     frame.forward_source = "feet";
+    frame.forward_uncertain = std::abs(ahead) < kFeetAheadMin * h;
   }
   // A standing body's centre above its feet (OrientationOptions::balance_max_deg).
   if (!opt.up && !on_floor && has_length) {

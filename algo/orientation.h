@@ -93,6 +93,9 @@ struct BodyFrame {
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)
   std::string forward_source;  // "override", "feet"
+  // The feet barely reach ahead of the shins (feet cut off or hidden at the floor): the
+  // facing direction, and so left and right, may be reversed.
+  bool forward_uncertain = false;
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }
   Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c + origin; }

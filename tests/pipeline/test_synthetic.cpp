@@ -263,6 +263,41 @@ TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
   }
 }
 
+TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
+  // A scan that lost its feet at the floor (every triangle below 4 % of stature gone): the
+  // facing direction comes from the feet reaching ahead of the shins, and without them
+  // only the ankles' stubs tell (measured 2026-12-24, soles cut 2, 4 and 6 % of stature up:
+  // 2 of 10 bodies came out facing backwards each time, left and right swapped, mean core
+  // 20-21 %). Where the feet cannot tell, joints.json says so; intact, it does not.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = Pose::A}), gen);
+  const ExtractResult intact = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_FALSE(intact.frame.forward_uncertain);
+  EXPECT_FALSE(warned(intact, "facing direction"));
+  const Vec3 up = body.up.vector();
+  float floor = std::numeric_limits<float>::infinity(), top = -floor;
+  for (const Vec3& p : body.mesh.positions) floor = std::min(floor, p.dot(up)), top = std::max(top, p.dot(up));
+  const float cut = floor + 0.04f * (top - floor);
+  Mesh footless;
+  std::vector<uint32_t> index(body.mesh.vertex_count(), UINT32_MAX);
+  for (const Tri& t : body.mesh.triangles) {
+    if (std::any_of(t.begin(), t.end(), [&](uint32_t v) { return body.mesh.positions[v].dot(up) < cut; })) continue;
+    Tri kept;
+    for (int k = 0; k < 3; ++k) {
+      if (index[t[k]] == UINT32_MAX) {
+        index[t[k]] = footless.vertex_count();
+        footless.positions.push_back(body.mesh.positions[t[k]]);
+      }
+      kept[k] = index[t[k]];
+    }
+    footless.triangles.push_back(kept);
+  }
+  const ExtractResult r = extract_skeleton(footless, test::tbb_engine());
+  EXPECT_TRUE(r.frame.forward_uncertain);
+  EXPECT_TRUE(warned(r, "facing direction"));
+}
+
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
   // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
