@@ -487,6 +487,14 @@ constexpr float kLengthOverWidth = 1.5f;
 // the floor), 0.002-0.007, and 2 of 10 such bodies came out facing backwards.
 constexpr float kFeetAheadMin = 0.012f;
 
+// Turns the orthonormal pair (a, b) by `angle` in their plane, a towards b.
+void turn_pair(Vec3& a, Vec3& b, double angle) {
+  const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
+  const Vec3 turned_a = (c * a + s * b).normalized();
+  b = (c * b - s * a).normalized();
+  a = turned_a;
+}
+
 // The body's forward lean, radians: the angle at the centre of its shins' section between
 // up and the body's centre (the mean of its surface points), in the plane of up and
 // forward (both unit).
@@ -570,6 +578,12 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   }
   auto [lo, hi] = span_along(mesh, up);
   if (!(hi > lo)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
+  // After up has turned: its nearest axis, why it turned, the body's extent along it.
+  const auto turned = [&](const char* why) {
+    frame.up = nearest_axis(up);
+    frame.up_source += why;
+    std::tie(lo, hi) = span_along(mesh, up);
+  };
   // The mirror plane's normal: detected square to up, or square to the forward override.
   Vec3 lateral;
   if (opt.forward) {
@@ -585,13 +599,8 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   if (!opt.up && !opt.forward && !on_floor && has_length) {
     const double roll = mirror_roll(pts, up, lateral, hi - lo, opt.symmetry_grid);
     if (std::abs(roll) >= opt.roll_snap_deg * kDegree) {
-      const float c = static_cast<float>(std::cos(roll)), s = static_cast<float>(std::sin(roll));
-      const Vec3 turned_lateral = (c * lateral + s * up).normalized();
-      up = (c * up - s * lateral).normalized();
-      lateral = turned_lateral;
-      frame.up = nearest_axis(up);
-      frame.up_source += ", rolled";
-      std::tie(lo, hi) = span_along(mesh, up);
+      turn_pair(lateral, up, roll);
+      turned(", rolled");
     }
   }
   frame.stature = hi - lo;
@@ -612,13 +621,8 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   if (!opt.up && !on_floor && has_length) {
     const double turn = balance_lean(pts, shins, up, forward) - opt.balance_nominal_deg * kDegree;
     if (std::abs(turn) > opt.balance_max_deg * kDegree) {
-      const float c = static_cast<float>(std::cos(turn)), s = static_cast<float>(std::sin(turn));
-      const Vec3 turned_up = (c * up + s * forward).normalized();
-      forward = (c * forward - s * up).normalized();
-      up = turned_up;
-      frame.up = nearest_axis(up);
-      frame.up_source += ", balanced";
-      std::tie(lo, hi) = span_along(mesh, up);
+      turn_pair(up, forward, turn);
+      turned(", balanced");
       frame.stature = hi - lo;
     }
   }

@@ -236,6 +236,40 @@ TEST(Synthetic, FloorUnderAForwardLeanGivesUpExactly) {
   expect_same_joints(r, upright, 0.001f, turn);
 }
 
+// What a lean must be undone to: up within max_up_deg of the true up, its source naming
+// how it turned, the mean joint within max_shift of stature of the upright extraction's.
+struct LeanUndone {
+  std::string how;
+  float max_up_deg = 0, max_shift = 0;
+};
+
+// Each pose's 20k-triangle body from `seed`, leaned by each of `degrees` about
+// axis_of(body) and extracted.
+template <typename AxisOf>
+void expect_lean_undone(uint64_t seed, std::initializer_list<float> degrees, AxisOf axis_of, const LeanUndone& want) {
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = pose}), gen);
+    const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_EQ(upright.frame.up_source.find(want.how), std::string::npos) << upright.frame.up_source;
+    for (float angle : degrees) {
+      const Eigen::Matrix3f turn = test::rotation_deg(angle, axis_of(body));
+      Mesh leaning = body.mesh;
+      for (Vec3& p : leaning.positions) p = turn * p;
+      const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
+      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + ", " + std::to_string(angle) + " degrees");
+      EXPECT_NE(r.frame.up_source.find(want.how), std::string::npos) << r.frame.up_source;
+      EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), want.max_up_deg);
+      const float shift = mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn);
+      const std::string key = want.how.substr(2) + "_pose" + std::to_string(static_cast<int>(pose)) + "_" +
+                              std::to_string(static_cast<int>(angle)) + "_mean_joint_shift";
+      ::testing::Test::RecordProperty(key, std::to_string(shift));
+      EXPECT_LT(shift, want.max_shift);
+    }
+  }
+}
+
 TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
   // Leaning 8 degrees forward or back of the input's up axis, no floor: within
   // axis_snap_deg, so up was that axis, and nothing else saw the lean (the mirror plane
@@ -243,24 +277,9 @@ TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
   // check turns up. Measured 2026-12-24 over 20 bodies: mean core 1.31 / 1.17 % leaning
   // forward / back -> 1.16 / 1.14 % (upright 1.16 %); on these six, up within 1.0 degree
   // of the true up and the mean joint within 0.25 % of stature of the upright extraction's.
-  GenOptions gen;
-  gen.target_triangles = 20000;
-  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
-    const SyntheticBody body = generate_body(random_body_params(5, RandomBodyOptions{.pose = pose}), gen);
-    const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
-    EXPECT_EQ(upright.frame.up_source.find("balanced"), std::string::npos) << upright.frame.up_source;
-    const Vec3 lateral = body.up.vector().cross(body.forward);
-    for (float degrees : {8.0f, -8.0f}) {
-      const Eigen::Matrix3f turn = test::rotation_deg(degrees, lateral);
-      Mesh leaning = body.mesh;
-      for (Vec3& p : leaning.positions) p = turn * p;
-      const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
-      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + ", " + std::to_string(degrees) + " degrees");
-      EXPECT_NE(r.frame.up_source.find("balanced"), std::string::npos) << r.frame.up_source;
-      EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), 1.5f);
-      EXPECT_LT(mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn), 0.005f);
-    }
-  }
+  expect_lean_undone(
+      5, {8.0f, -8.0f}, [](const SyntheticBody& b) { return Vec3(b.up.vector().cross(b.forward)); },
+      {", balanced", 1.5f, 0.005f});
 }
 
 TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
@@ -304,21 +323,7 @@ TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // and these three did not extract ("both supports at the floor lie on one side of the
   // body's mirror plane"). The mirror plane's roll turns up upright. Measured 2026-12-13:
   // up within 0.5 degrees, mean joint 0.1-0.3 % of stature from the upright extraction's.
-  GenOptions gen;
-  gen.target_triangles = 20000;
-  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
-    const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = pose}), gen);
-    const ExtractResult upright = extract_skeleton(body.mesh, test::tbb_engine());
-    const Eigen::Matrix3f turn = test::rotation_deg(10, body.forward);
-    Mesh leaning = body.mesh;
-    for (Vec3& p : leaning.positions) p = turn * p;
-    const ExtractResult r = extract_skeleton(leaning, test::tbb_engine());
-    EXPECT_NE(r.frame.up_source.find("rolled"), std::string::npos) << r.frame.up_source;
-    EXPECT_LT(test::degrees_between(r.frame.rotation.row(2).transpose(), turn * body.up.vector()), 1.0f);
-    const float mean = mean_joint_distance(r.joints, upright.joints, upright.frame.stature, turn);
-    RecordProperty("pose_" + std::to_string(static_cast<int>(pose)) + "_mean_joint_shift", std::to_string(mean));
-    EXPECT_LT(mean, 0.01f) << static_cast<int>(pose);
-  }
+  expect_lean_undone(3, {10.0f}, [](const SyntheticBody& b) { return b.forward; }, {", rolled", 1.0f, 0.01f});
 }
 
 TEST(Synthetic, PlatformUnderTheFeetIsIgnored) {
