@@ -576,7 +576,9 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
       on_floor = true;
     }
   }
-  auto [lo, hi] = span_along(mesh, up);
+  // Not a structured binding: the lambda below captures them (older compilers refuse).
+  float lo = 0, hi = 0;
+  std::tie(lo, hi) = span_along(mesh, up);
   if (!(hi > lo)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
   // After up has turned: its nearest axis, why it turned, the body's extent along it.
   const auto turned = [&](const char* why) {
