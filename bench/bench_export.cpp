@@ -25,6 +25,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -55,11 +57,24 @@ const SkinWeights& skin_of(uint32_t triangles) {
   return it->second;
 }
 
-std::string out_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "bodyskel_bench_export";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+// A file in the temp folder for one writer benchmark, removed when it ends (the 1M-body
+// glb and Collada files are 28 and 67 MB).
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::string& name)
+      : path_((std::filesystem::temp_directory_path() /
+               ("bodyskel_bench_" + std::to_string(::getpid()) + "_" + name)).string()) {}
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  ~ScratchFile() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 void count(benchmark::State& state, const SyntheticBody& b) {
   state.counters["vertices"] = b.mesh.vertex_count();
@@ -103,7 +118,8 @@ void BM_WriteGlb(benchmark::State& state) {
   const uint32_t tris = static_cast<uint32_t>(state.range(0));
   const RigInput rig = rig_of(body(tris));
   const SkinWeights& skin = skin_of(tris);
-  const std::string path = out_path("body.glb");
+  const ScratchFile file("body.glb");
+  const std::string& path = file.path();
   for (auto _ : state) write_glb(path, rig, skin, JointNaming::Mixamo);
   count(state, body(tris));
   state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
@@ -114,7 +130,8 @@ void BM_WriteColladaRig(benchmark::State& state) {
   const uint32_t tris = static_cast<uint32_t>(state.range(0));
   const RigInput rig = rig_of(body(tris));
   const SkinWeights& skin = skin_of(tris);
-  const std::string path = out_path("body.dae");
+  const ScratchFile file("body.dae");
+  const std::string& path = file.path();
   for (auto _ : state) write_collada_rig(path, rig, skin, JointNaming::Bodyskel);
   count(state, body(tris));
   state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
@@ -123,7 +140,8 @@ BENCHMARK(BM_WriteColladaRig)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseR
 
 void BM_WriteBvh(benchmark::State& state) {
   const RigInput rig = rig_of(body(static_cast<uint32_t>(state.range(0))));
-  const std::string path = out_path("body.bvh");
+  const ScratchFile file("body.bvh");
+  const std::string& path = file.path();
   for (auto _ : state) write_bvh(path, rig, JointNaming::Bodyskel);
 }
 BENCHMARK(BM_WriteBvh)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -131,7 +149,8 @@ BENCHMARK(BM_WriteBvh)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime(
 void BM_PreviewSvg(benchmark::State& state) {
   const SyntheticBody& b = body(static_cast<uint32_t>(state.range(0)));
   const RigInput rig = rig_of(b);
-  const std::string path = out_path("preview.svg");
+  const ScratchFile file("preview.svg");
+  const std::string& path = file.path();
   for (auto _ : state) write_preview_svg(path, rig);
   count(state, b);
   state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
