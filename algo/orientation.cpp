@@ -585,6 +585,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     frame.up = nearest_axis(up);
     frame.up_source += why;
     std::tie(lo, hi) = span_along(mesh, up);
+    frame.stature = hi - lo;
   };
   // The mirror plane's normal: detected square to up, or square to the forward override.
   Vec3 lateral;
@@ -608,9 +609,13 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   frame.stature = hi - lo;
 
   Vec3 forward = up.cross(lateral).normalized();
-  // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles.
+  // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles,
+  // whose centre is also where the balance check stands the body.
+  const bool balance = !opt.up && !on_floor && has_length;
   const float h = frame.stature;
-  const auto [feet, shins] = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
+  std::array<Vec3, 2> bands{};
+  if (!opt.forward || balance) bands = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
+  const auto& [feet, shins] = bands;
   if (opt.forward) {
     frame.forward_source = "override";
   } else {
@@ -620,12 +625,11 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     frame.forward_uncertain = std::abs(ahead) < kFeetAheadMin * h;
   }
   // A standing body's centre above its feet (OrientationOptions::balance_max_deg).
-  if (!opt.up && !on_floor && has_length) {
+  if (balance) {
     const double turn = balance_lean(pts, shins, up, forward) - opt.balance_nominal_deg * kDegree;
     if (std::abs(turn) > opt.balance_max_deg * kDegree) {
       turn_pair(up, forward, turn);
       turned(", balanced");
-      frame.stature = hi - lo;
     }
   }
   frame.forward = forward;

@@ -298,20 +298,11 @@ TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
   float floor = std::numeric_limits<float>::infinity(), top = -floor;
   for (const Vec3& p : body.mesh.positions) floor = std::min(floor, p.dot(up)), top = std::max(top, p.dot(up));
   const float cut = floor + 0.04f * (top - floor);
-  Mesh footless;
-  std::vector<uint32_t> index(body.mesh.vertex_count(), UINT32_MAX);
-  for (const Tri& t : body.mesh.triangles) {
-    if (std::any_of(t.begin(), t.end(), [&](uint32_t v) { return body.mesh.positions[v].dot(up) < cut; })) continue;
-    Tri kept;
-    for (int k = 0; k < 3; ++k) {
-      if (index[t[k]] == UINT32_MAX) {
-        index[t[k]] = footless.vertex_count();
-        footless.positions.push_back(body.mesh.positions[t[k]]);
-      }
-      kept[k] = index[t[k]];
-    }
-    footless.triangles.push_back(kept);
-  }
+  Mesh footless = body.mesh;
+  std::erase_if(footless.triangles, [&](const Tri& t) {
+    return std::any_of(t.begin(), t.end(), [&](uint32_t v) { return footless.positions[v].dot(up) < cut; });
+  });
+  weld_and_clean(footless, LoadOptions{});  // the feet's vertices go with their triangles, as the loader does
   const ExtractResult r = extract_skeleton(footless, test::tbb_engine());
   EXPECT_TRUE(r.frame.forward_uncertain);
   EXPECT_TRUE(warned(r, "facing direction"));
