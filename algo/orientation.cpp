@@ -186,16 +186,21 @@ LooseSections loose_sections(const Mesh& mesh, const LevelSetEngine& engine, con
   return out;
 }
 
-// Centres of the body's cross-sections at heights lo and lo + step along `up`, from one
-// slicing pass: the area-weighted mean of the regions' centroids (area, not curve length:
-// a crumpled noisy contour, a densely meshed shoe, is many times longer than its
-// outline). Where a plane has no closed region (a low-poly or torn mesh), the
-// length-weighted mean of its slice segments.
-std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up, float lo,
-                                    float step, float stature) {
+// The body's cross-sections at heights lo and lo + step along `up`, from one slicing
+// pass: the area-weighted mean of the regions' centroids (area, not curve length: a
+// crumpled noisy contour, a densely meshed shoe, is many times longer than its outline),
+// and their area. Where a plane has no closed region (a low-poly or torn mesh), the
+// length-weighted mean of its slice segments, area 0.
+struct SectionCentre {
+  Vec3 centre = Vec3::Zero();
+  float area = 0;
+};
+
+std::array<SectionCentre, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up,
+                                             float lo, float step, float stature) {
   const auto [sets, planes] = loose_sections(mesh, engine, up, LevelSpacing{lo, step, 2}, stature);
   const PlaneBasis basis = PlaneBasis::for_direction(up);
-  std::array<Vec3, 2> out;
+  std::array<SectionCentre, 2> out;
   for (uint32_t k = 0; k < 2; ++k) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     double area = 0;
@@ -203,7 +208,7 @@ std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engi
       if (r.kept) sum += static_cast<double>(r.area) * r.centroid.cast<double>(), area += r.area;
     if (area > 0) {
       const Vec2 c = (sum / area).cast<float>();
-      out[k] = c.x() * basis.e1 + c.y() * basis.e2 + planes[k].value * up;
+      out[k] = {c.x() * basis.e1 + c.y() * basis.e2 + planes[k].value * up, static_cast<float>(area)};
       continue;
     }
     Vec3d curve = Vec3d::Zero();
@@ -213,7 +218,7 @@ std::array<Vec3, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engi
       curve += 0.5 * l * (s.a + s.b).cast<double>();
       length += l;
     }
-    out[k] = length > 0 ? Vec3((curve / length).cast<float>()) : Vec3(Vec3::Zero());
+    if (length > 0) out[k].centre = (curve / length).cast<float>();
   }
   return out;
 }
@@ -484,8 +489,25 @@ constexpr float kLengthOverWidth = 1.5f;
 // show the facing direction. Measured 2026-12-24: 0.023-0.036 on the seven real models (the
 // same as dense scans), 0.019-0.045 on 220 generated bodies (every pose, trait, artefact
 // and frame); with the soles cut off 2-6 % of stature up (scanners that lose the feet at
-// the floor), 0.002-0.007, and 2 of 10 such bodies came out facing backwards.
+// the floor), 0.002-0.007 or the wrong way, and the shanks decide.
 constexpr float kFeetAheadMin = 0.012f;
+// The feet are there when their section (kFeetHeight above the lowest point) has at least
+// this many times the area of the shins' (kShinsHeight). A foot's section is some three
+// times a shin's; where the feet are cut off, the lowest section is an ankle's stub, about
+// half the shin's, and the centres' offset reads the shank's slant instead, which points
+// the other way (measured 2026-12-24 on 60 generated bodies and the seven real models:
+// intact 2.4-6.4 for nine in ten, the lowest 0.15 under a floor-length dress; soles cut 2-8
+// % of stature up, 0.4-0.6 for most, at most 3.0, and the feet's offset wrong in one in
+// three, cesiumman's and ninja's by more than kFeetAheadMin). Sections that close nowhere
+// (area 0 on both: a torn or low-poly mesh) leave it to the feet's offset.
+constexpr float kFeetAreaOverShins = 1.5f;
+constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;
+// Without the feet, the knees (kKneesHeight above the lowest point) lie ahead of the
+// ankles' stubs (kAnklesHeight): a standing body's shanks lean forward, and the calves bulge
+// behind the ankles. Measured 2026-12-24 on the same bodies with the soles cut 2-8 % of
+// stature up: 1-2 of 67 facing backwards per cut height (3 or 4 at 6-8 %), where the feet's
+// offset alone had 13-21 of 60 generated bodies wrong.
+constexpr float kAnklesHeight = 0.07f, kKneesHeight = 0.28f;
 
 // Turns the orthonormal pair (a, b) by `angle` in their plane, a towards b.
 void turn_pair(Vec3& a, Vec3& b, double angle) {
@@ -610,19 +632,28 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
 
   Vec3 forward = up.cross(lateral).normalized();
   // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles,
-  // whose centre is also where the balance check stands the body.
+  // whose centre is also where the balance check stands the body. Without feet, the knees
+  // lean ahead of the ankles.
   const bool balance = !opt.up && !on_floor && has_length;
   const float h = frame.stature;
-  std::array<Vec3, 2> bands{};
-  if (!opt.forward || balance) bands = section_centres(mesh, engine, up, lo + 0.02f * h, 0.08f * h, h);
-  const auto& [feet, shins] = bands;
+  std::array<SectionCentre, 2> bands{};
+  if (!opt.forward || balance)
+    bands = section_centres(mesh, engine, up, lo + kFeetHeight * h, (kShinsHeight - kFeetHeight) * h, h);
+  const Vec3 shins = bands[1].centre;
   if (opt.forward) {
     frame.forward_source = "override";
   } else {
-    const float ahead = (feet - shins).dot(forward);
-    if (ahead < 0) forward = -forward;
-    frame.forward_source = "feet";
-    frame.forward_uncertain = std::abs(ahead) < kFeetAheadMin * h;
+    const float ahead = (bands[0].centre - shins).dot(forward);
+    if (bands[0].area >= kFeetAreaOverShins * bands[1].area && std::abs(ahead) >= kFeetAheadMin * h) {
+      if (ahead < 0) forward = -forward;
+      frame.forward_source = "feet";
+    } else {
+      const auto [ankles, knees] =
+          section_centres(mesh, engine, up, lo + kAnklesHeight * h, (kKneesHeight - kAnklesHeight) * h, h);
+      if ((knees.centre - ankles.centre).dot(forward) < 0) forward = -forward;
+      frame.forward_source = "shanks";
+      frame.forward_uncertain = true;
+    }
   }
   // A standing body's centre above its feet (OrientationOptions::balance_max_deg).
   if (balance) {

@@ -92,18 +92,20 @@ struct BodyFrame {
                                // ", rolled" when turned by the mirror plane's roll,
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)
-  std::string forward_source;  // "override", "feet"
-  // The feet barely reach ahead of the shins (feet cut off or hidden at the floor): the
-  // facing direction, and so left and right, may be reversed.
+  // "override"; "feet" (they reach ahead of the shins); "shanks" where the feet are not
+  // seen (cut off or hidden at the floor): the knees lean ahead of the ankles.
+  std::string forward_source;
+  // The facing direction came from the shanks: it, and so left and right, may be reversed
+  // (1-2 of 67 bodies with their soles cut off, 3-4 at 6-8 % of stature).
   bool forward_uncertain = false;
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }
   Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c + origin; }
 };
 
-// Finds the body frame; `engine` cuts the two cross-sections (feet, shins) that tell
-// the facing direction. Any mesh gets a frame (a sphere or a cube too: segmentation is
-// the stage that rejects them). Throws NotHumanoidError("orientation", ...) for a mesh
+// Finds the body frame; `engine` cuts the cross-sections (feet, shins; ankles, knees) that
+// tell the facing direction. Any mesh gets a frame (a sphere or a cube too: segmentation
+// is the stage that rejects them). Throws NotHumanoidError("orientation", ...) for a mesh
 // without triangles or flat along its up axis, and InputError for non-finite
 // coordinates (load_mesh rejects those already; this guards direct callers).
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& options = {});

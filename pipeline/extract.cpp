@@ -75,8 +75,9 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;
   r.frame = find_body_frame(body, engine, orientation);
   if (r.frame.forward_uncertain)
-    r.warnings.push_back("the feet barely reach ahead of the shins (cut off or hidden at the floor?): the facing "
-                         "direction, and so left and right, may be reversed; check preview.svg or pass --forward");
+    r.warnings.push_back("no feet reach ahead of the shins (cut off or hidden at the floor?): the facing direction "
+                         "came from the shanks' lean and, with left and right, may be reversed; check preview.svg "
+                         "or pass --forward");
   Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");
 

@@ -282,30 +282,58 @@ TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
       {", balanced", 1.5f, 0.005f});
 }
 
+// The body with every triangle below `fraction` of its stature above its lowest point
+// gone, and their vertices with them, as the loader leaves a scan that lost its feet at
+// the floor.
+Mesh cut_soles(const SyntheticBody& body, float fraction) {
+  const Vec3 up = body.up.vector();
+  float floor = std::numeric_limits<float>::infinity(), top = -floor;
+  for (const Vec3& p : body.mesh.positions) floor = std::min(floor, p.dot(up)), top = std::max(top, p.dot(up));
+  const float cut = floor + fraction * (top - floor);
+  Mesh footless = body.mesh;
+  std::erase_if(footless.triangles, [&](const Tri& t) {
+    return std::any_of(t.begin(), t.end(), [&](uint32_t v) { return footless.positions[v].dot(up) < cut; });
+  });
+  weld_and_clean(footless, LoadOptions{});
+  return footless;
+}
+
 TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
   // A scan that lost its feet at the floor (every triangle below 4 % of stature gone): the
-  // facing direction comes from the feet reaching ahead of the shins, and without them
-  // only the ankles' stubs tell (measured 2026-12-24, soles cut 2, 4 and 6 % of stature up:
-  // 2 of 10 bodies came out facing backwards each time, left and right swapped, mean core
-  // 20-21 %). Where the feet cannot tell, joints.json says so; intact, it does not.
+  // facing direction then comes from the shanks, which are wrong for some bodies
+  // (Synthetic.FeetCutOffFaceForwardFromTheShanks); joints.json says so. Intact, the feet
+  // tell, and it does not.
   GenOptions gen;
   gen.target_triangles = 20000;
   const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = Pose::A}), gen);
   const ExtractResult intact = extract_skeleton(body.mesh, test::tbb_engine());
   EXPECT_FALSE(intact.frame.forward_uncertain);
+  EXPECT_EQ(intact.frame.forward_source, "feet");
   EXPECT_FALSE(warned(intact, "facing direction"));
-  const Vec3 up = body.up.vector();
-  float floor = std::numeric_limits<float>::infinity(), top = -floor;
-  for (const Vec3& p : body.mesh.positions) floor = std::min(floor, p.dot(up)), top = std::max(top, p.dot(up));
-  const float cut = floor + 0.04f * (top - floor);
-  Mesh footless = body.mesh;
-  std::erase_if(footless.triangles, [&](const Tri& t) {
-    return std::any_of(t.begin(), t.end(), [&](uint32_t v) { return footless.positions[v].dot(up) < cut; });
-  });
-  weld_and_clean(footless, LoadOptions{});  // the feet's vertices go with their triangles, as the loader does
-  const ExtractResult r = extract_skeleton(footless, test::tbb_engine());
+  const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
   EXPECT_TRUE(r.frame.forward_uncertain);
+  EXPECT_EQ(r.frame.forward_source, "shanks");
   EXPECT_TRUE(warned(r, "facing direction"));
+}
+
+TEST(Synthetic, FeetCutOffFaceForwardFromTheShanks) {
+  // With the soles cut 4 % of stature up, the feet's section centre no longer lies ahead of
+  // the shins': the ankles' stubs sit behind the knees, so it read the shanks' forward lean
+  // and 4 of these 10 bodies came out facing backwards (left and right swapped, mean core
+  // error ~20 %). Without visible feet the knees' lean ahead of the ankles decides
+  // (measured 2026-12-24, soles cut 1-8 % up: 1-3 of 67 bodies wrong per height, the
+  // feet's offset 13-21 of 60).
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  for (uint64_t seed = 200; seed < 210; ++seed) {
+    RandomBodyOptions options;
+    options.trait_probability = 0.5f;
+    options.cartoon = seed % 2 == 1;
+    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+    const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
+    EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f) << "seed " << seed;
+    EXPECT_EQ(r.frame.forward_source, "shanks") << "seed " << seed;
+  }
 }
 
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
