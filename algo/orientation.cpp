@@ -504,9 +504,9 @@ constexpr float kFeetAreaOverShins = 1.5f;
 constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;
 // Without the feet, the knees (kKneesHeight above the lowest point) lie ahead of the
 // ankles' stubs (kAnklesHeight): a standing body's shanks lean forward, and the calves bulge
-// behind the ankles. Measured 2026-12-24 on the same bodies with the soles cut 2-8 % of
-// stature up: 1-2 of 67 facing backwards per cut height (3 or 4 at 6-8 %), where the feet's
-// offset alone had 13-21 of 60 generated bodies wrong.
+// behind the ankles. Measured 2026-12-24 on the same bodies with the soles cut 1-8 % of
+// stature up: 1 of 67 facing backwards at each cut height up to 6 %, 3 at 8 % (the feet's
+// offset alone: 13-21 of the 60 generated bodies wrong from 2 % up).
 constexpr float kAnklesHeight = 0.07f, kKneesHeight = 0.28f;
 
 // Turns the orthonormal pair (a, b) by `angle` in their plane, a towards b.
