@@ -96,7 +96,7 @@ struct BodyFrame {
   // seen (cut off or hidden at the floor): the knees lean ahead of the ankles.
   std::string forward_source;
   // The facing direction came from the shanks: it, and so left and right, may be reversed
-  // (1-2 of 67 bodies with their soles cut off, 3-4 at 6-8 % of stature).
+  // (measured: 1 of 67 bodies with the soles cut 1-6 % of stature up, 3 at 8 %).
   bool forward_uncertain = false;
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }

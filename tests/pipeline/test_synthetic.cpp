@@ -319,8 +319,8 @@ TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
 TEST(Synthetic, FeetCutOffFaceForwardFromTheShanks) {
   // With the soles cut 4 % of stature up, the feet's section centre no longer lies ahead of
   // the shins': the ankles' stubs sit behind the knees, so it read the shanks' forward lean
-  // and 4 of these 10 bodies came out facing backwards (left and right swapped, mean core
-  // error ~20 %). Without visible feet the knees' lean ahead of the ankles decides
+  // and 4 of these 10 bodies came out facing backwards (left and right swapped). Without
+  // visible feet the knees' lean ahead of the ankles decides
   // (measured 2026-12-24, soles cut 1-8 % up: 1-3 of 67 bodies wrong per height, the
   // feet's offset 13-21 of 60).
   GenOptions gen;
