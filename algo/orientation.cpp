@@ -602,6 +602,7 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   float lo = 0, hi = 0;
   std::tie(lo, hi) = span_along(mesh, up);
   if (!(hi > lo)) throw NotHumanoidError("orientation", "the mesh is flat along its up axis");
+  frame.stature = hi - lo;
   // After up has turned: its nearest axis, why it turned, the body's extent along it.
   const auto turned = [&](const char* why) {
     frame.up = nearest_axis(up);
@@ -622,13 +623,12 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   // detected mirror plane's normal, by the roll that makes the body symmetric across it;
   // not a blob's (a sphere is as symmetric rolled as not).
   if (!opt.up && !opt.forward && !on_floor && has_length) {
-    const double roll = mirror_roll(pts, up, lateral, hi - lo, opt.symmetry_grid);
+    const double roll = mirror_roll(pts, up, lateral, frame.stature, opt.symmetry_grid);
     if (std::abs(roll) >= opt.roll_snap_deg * kDegree) {
       turn_pair(lateral, up, roll);
       turned(", rolled");
     }
   }
-  frame.stature = hi - lo;
 
   Vec3 forward = up.cross(lateral).normalized();
   // Feet point forward: the lowest band (feet) sits ahead of the band above the ankles,
@@ -652,7 +652,6 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
           section_centres(mesh, engine, up, lo + kAnklesHeight * h, (kKneesHeight - kAnklesHeight) * h, h);
       if ((knees.centre - ankles.centre).dot(forward) < 0) forward = -forward;
       frame.forward_source = "shanks";
-      frame.forward_uncertain = true;
     }
   }
   // A standing body's centre above its feet (OrientationOptions::balance_max_deg).

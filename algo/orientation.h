@@ -97,7 +97,7 @@ struct BodyFrame {
   std::string forward_source;
   // The facing direction came from the shanks: it, and so left and right, may be reversed
   // (measured: 1 of 67 bodies with the soles cut 1-6 % of stature up, 3 at 8 %).
-  bool forward_uncertain = false;
+  bool forward_uncertain() const { return forward_source == "shanks"; }
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }
   Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c + origin; }

@@ -74,7 +74,7 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   OrientationOptions orientation = opt.orientation;
   if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;
   r.frame = find_body_frame(body, engine, orientation);
-  if (r.frame.forward_uncertain)
+  if (r.frame.forward_uncertain())
     r.warnings.push_back("no feet reach ahead of the shins (cut off or hidden at the floor?): the facing direction "
                          "came from the shanks' lean and, with left and right, may be reversed; check preview.svg "
                          "or pass --forward");

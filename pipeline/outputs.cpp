@@ -115,7 +115,7 @@ nlohmann::json joints_json(const Mesh& mesh, const ExtractResult& r) {
             {"anatomical_left", vec(r.frame.left)},
             {"up_source", r.frame.up_source},
             {"forward_source", r.frame.forward_source},
-            {"forward_uncertain", r.frame.forward_uncertain},
+            {"forward_uncertain", r.frame.forward_uncertain()},
             {"stature", r.frame.stature}}},
           {"source", mesh.meta.source_path},
           {"bones_outside", r.bones_outside},

@@ -307,11 +307,11 @@ TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
   gen.target_triangles = 20000;
   const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = Pose::A}), gen);
   const ExtractResult intact = extract_skeleton(body.mesh, test::tbb_engine());
-  EXPECT_FALSE(intact.frame.forward_uncertain);
+  EXPECT_FALSE(intact.frame.forward_uncertain());
   EXPECT_EQ(intact.frame.forward_source, "feet");
   EXPECT_FALSE(warned(intact, "facing direction"));
   const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
-  EXPECT_TRUE(r.frame.forward_uncertain);
+  EXPECT_TRUE(r.frame.forward_uncertain());
   EXPECT_EQ(r.frame.forward_source, "shanks");
   EXPECT_TRUE(warned(r, "facing direction"));
 }
