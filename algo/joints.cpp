@@ -349,7 +349,16 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
   size_t chest = 0;
   for (size_t i = 1; i < torso.size(); ++i)
     if (std::abs(torso.node(i).z() - armpit_z) < std::abs(torso.node(chest).z() - armpit_z)) chest = i;
+  // At the height itself, on a segment beside that node: the node alone jumps by the
+  // nodes' spacing (about 1 % of stature) when the armpit moves by a hair.
   J[Joint::Chest] = torso.node(chest);
+  for (size_t i = chest > 0 ? chest - 1 : 0; i <= chest && i + 1 < torso.size(); ++i) {
+    const Vec3 &a = torso.node(i), &b = torso.node(i + 1);
+    if (a.z() != b.z() && (a.z() - armpit_z) * (b.z() - armpit_z) <= 0) {
+      J[Joint::Chest] = a + (armpit_z - a.z()) / (b.z() - a.z()) * (b - a);
+      break;
+    }
+  }
   if (inside) {
     out.refined_joints = refine_embedding(J, sk, *inside, opt, stature, out.bones_outside);
     if (out.bones_outside > 0)
