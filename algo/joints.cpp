@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace bodyskel {
 
@@ -164,10 +165,14 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
       j.root = Vec3(root.x(), root.y(), z);
     }
   } else {
-    // T-pose: on the arm's axis (fitted along its outer part, where the isolines are
-    // whole rings) at the shoulder boundary.
+    // T-pose and raised arms: on the arm's axis (fitted along its outer part, where the
+    // isolines are whole rings: 0.04-0.2 of stature along the arm, whose extent across
+    // shrinks with the arm's slant) at the shoulder boundary. Fitted over that x range
+    // unscaled, a 40-46 degree arm's line took in the forearm and its forward bend, and
+    // put the MakeHuman shoulders 3.5-4 % of stature behind their rigs' (2026-12-24).
     const float bx = seg.shoulder_boundary_x[side], out = side == kRight ? 1.0f : -1.0f;
-    const float a = bx + out * 0.04f * stature, b = bx + out * 0.2f * stature;
+    const float across = std::sin(seg.arm_degrees[side] * std::numbers::pi_v<float> / 180.0f);
+    const float a = bx + out * 0.04f * across * stature, b = bx + out * 0.2f * across * stature;
     j.root = chain_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
   }
   // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.

@@ -6,7 +6,7 @@
 //  - from the segmentation (3.3.1 (2)): the cuts cannot see the joints themselves, so the
 //    shoulder sits shoulder_above_armpit above the armpit cut, on the hanging arm's
 //    fitted axis when that runs near vertical, else above the arm chain's root (a
-//    T-pose: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
+//    T-pose or raised arm: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
 //    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
 //    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
 //  - from the cross-section profile (3.3.1 (3)): the wrist at the geodesic isoline past

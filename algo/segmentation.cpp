@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace bodyskel {
 
@@ -192,6 +193,59 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     if (best == kNone || comp.merge_plane > comps[best].merge_plane) best = c;
   }
   return r;
+}
+
+// Planes over which upper_arm_degrees reads an arm's slant: 8 % of stature below the
+// armpit, about half an upper arm.
+constexpr float kUpperArmWindow = 0.08f;
+
+// Degrees from vertical of the line fitted (least squares, centre against height) to the
+// centres of arm component c's sections on the planes from kUpperArmWindow below its
+// armpit (or from its birth, for an arm held out so far that it spans fewer planes) up to
+// it. Planes where a hole took the arm's section are skipped; nullopt where fewer than
+// half the planes, or fewer than two, have one.
+std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
+  const SweepComponent& arm = run.sweep.components[c];
+  const auto window = static_cast<uint32_t>(std::ceil(kUpperArmWindow * static_cast<float>(run.spacing.count)));
+  const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
+  std::vector<std::pair<float, Vec2>> centres;  // (height, centre)
+  for (uint32_t k = bottom; k <= top; ++k) {
+    const uint32_t family = run.sweep.owner(c, k);
+    Vec2 sum = Vec2::Zero();
+    float area = 0;
+    for (size_t j = 0; j < run.planes[k].regions.size(); ++j)
+      if (run.of_family(k, j, family)) {
+        const Region& region = run.planes[k].regions[j];
+        sum += region.area * region.centroid, area += region.area;
+      }
+    if (area > 0) centres.emplace_back(run.planes[k].value, sum / area);
+  }
+  if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
+  float z_mean = 0;
+  Vec2 c_mean = Vec2::Zero();
+  for (const auto& [z, centre] : centres) z_mean += z, c_mean += centre;
+  z_mean /= static_cast<float>(centres.size()), c_mean /= static_cast<float>(centres.size());
+  float zz = 0;
+  Vec2 zc = Vec2::Zero();
+  for (const auto& [z, centre] : centres) zz += (z - z_mean) * (z - z_mean), zc += (z - z_mean) * (centre - c_mean);
+  return std::atan((zc / zz).norm()) * 180.0f / std::numbers::pi_v<float>;
+}
+
+// Distance from the mirror plane of arm component c's inner edge on the highest plane
+// below its armpit where it has a section: the armpit crease, where the horizontal cut
+// found the arm free of the trunk.
+float arm_inner_x(const SweepRun& run, uint32_t c) {
+  const SweepComponent& arm = run.sweep.components[c];
+  float inner = std::numeric_limits<float>::infinity();
+  for (uint32_t k = arm.merge_plane; k-- > arm.birth_plane && inner == std::numeric_limits<float>::infinity();) {
+    const uint32_t family = run.sweep.owner(c, k);
+    for (size_t j = 0; j < run.planes[k].regions.size(); ++j)
+      if (run.of_family(k, j, family)) {
+        const Region& region = run.planes[k].regions[j];
+        inner = std::min(inner, region.lo.x() > 0 ? region.lo.x() : region.hi.x() < 0 ? -region.hi.x() : 0.0f);
+      }
+  }
+  return inner;
 }
 
 struct LateralBoundary {
@@ -389,29 +443,41 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   }
   const uint32_t crotch_plane = run.plane_of(seg.crotch_z);
 
-  // Arms: vertical where the sweep found them, lateral otherwise.
+  // Arms: vertical where the sweep found them and they hang below raised_arm_degrees;
+  // the shoulder boundary from the lateral sweep otherwise.
   for (int side : {kLeft, kRight}) {
-    if (reading.crotch_ok() && reading.arm[side] != kNone) {
-      seg.arm_method[side] = ArmMethod::Vertical;
+    const bool sliced = reading.crotch_ok() && reading.arm[side] != kNone;
+    if (sliced) {
       seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
-      continue;
+      const std::optional<float> degrees = upper_arm_degrees(run, reading.arm[side]);
+      seg.arm_method[side] = ArmMethod::Vertical;
+      if (degrees) seg.arm_degrees[side] = *degrees;
+      if (!degrees || *degrees <= opt.raised_arm_degrees) continue;
     }
     std::optional<LateralBoundary> boundary = lateral_boundary(mesh, engine, side, stature, opt);
+    // A raised arm's shoulder lies medial of its armpit crease; a lateral boundary out
+    // beyond it ended early (at a hole, a cuff): keep the cut, as without a boundary.
+    if (sliced && (!boundary || std::abs(boundary->x) > arm_inner_x(run, reading.arm[side]))) continue;
     if (!boundary)
       throw NotHumanoidError("segmentation", std::string("no ") + (side == kLeft ? "left" : "right") +
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
-    seg.arm_method[side] = ArmMethod::Lateral;
+    seg.arm_method[side] = sliced ? ArmMethod::Raised : ArmMethod::Lateral;
     seg.shoulder_boundary_x[side] = boundary->x;
-    seg.armpit_z[side] = boundary->underside;
+    if (!sliced) seg.armpit_z[side] = boundary->underside;
   }
 
-  // Where a lateral (T-pose) arm is: beyond its shoulder boundary, down to just below the
-  // arm's underside there (not the hips, which can reach as far out as the armpit).
+  // Where a lateral (T-pose) or raised arm is: beyond its shoulder boundary; a T-pose arm
+  // down to just below its underside there (not the hips, which can reach as far out as
+  // the armpit), a raised arm down to its horizontal cut (below it the cut arm's regions
+  // hold it, and the chest's side beyond the boundary stays torso).
   auto lateral_arm = [&](float x, float z) -> std::optional<int> {
-    for (int side : {kLeft, kRight})
-      if (seg.arm_method[side] == ArmMethod::Lateral && z > seg.armpit_z[side] - opt.armpit_margin * stature &&
-          (side == kRight ? x > seg.shoulder_boundary_x[side] : x < seg.shoulder_boundary_x[side]))
+    for (int side : {kLeft, kRight}) {
+      if (seg.arm_method[side] == ArmMethod::Vertical) continue;
+      const float lowest = seg.arm_method[side] == ArmMethod::Lateral ? seg.armpit_z[side] - opt.armpit_margin * stature
+                                                                       : seg.armpit_z[side] - 0.5f * run.spacing.step;
+      if (z > lowest && (side == kRight ? x > seg.shoulder_boundary_x[side] : x < seg.shoulder_boundary_x[side]))
         return side;
+    }
     return std::nullopt;
   };
 
@@ -442,7 +508,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       for (int side : {kLeft, kRight}) {
         if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
           p = static_cast<uint8_t>(leg_part(side));
-        if (seg.arm_method[side] == ArmMethod::Vertical && owner == run.sweep.owner(reading.arm[side], k) &&
+        if (seg.arm_method[side] != ArmMethod::Lateral && owner == run.sweep.owner(reading.arm[side], k) &&
             k < comps[reading.arm[side]].merge_plane)
           p = static_cast<uint8_t>(arm_part(side));
       }
@@ -472,7 +538,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   // End points.
   for (int side : {kLeft, kRight}) {
     const Vec3 outward = side == kRight ? Vec3(Vec3::UnitX()) : Vec3(-Vec3::UnitX());
-    const Vec3 tip_dir = seg.arm_method[side] == ArmMethod::Vertical ? Vec3(-Vec3::UnitZ()) : outward;
+    const Vec3 tip_dir = seg.arm_method[side] == ArmMethod::Lateral ? outward : Vec3(-Vec3::UnitZ());
     seg.hand_tip[side] = extreme_vertex(mesh, seg.vertex_part, arm_part(side), tip_dir);
     const uint32_t sole = extreme_vertex(mesh, seg.vertex_part, leg_part(side), -Vec3::UnitZ());
     seg.sole_z[side] = sole == kNone ? std::numeric_limits<float>::infinity() : mesh.positions[sole].z();

@@ -10,7 +10,9 @@
 // arms hanging (hands below it) alike. In a T-pose horizontal planes cannot cut an arm
 // off, so an arm not found that way is found by a lateral sweep from its side of the
 // body inward: the hand is born first, and the plane where it merges with the trunk is
-// the shoulder boundary.
+// the shoulder boundary. An arm the horizontal planes cut off but held out far from
+// hanging (raised_arm_degrees) takes that boundary too: the horizontal cut at its armpit
+// runs obliquely below the shoulder.
 //
 // A skirt or long coat hides the crotch (the legs merge far too low, inside the
 // garment's loop): the slices are read again with outer loops dropped (the inner body
@@ -57,9 +59,23 @@ struct SegmentationOptions {
   // 0.97 % at 6; largest-so-far at 4: 1.04 %), and 4 triggers one plane early in the
   // sleeved real T-pose.
   float trunk_area_jump = 5.0f;
-  // Lateral (T-pose) arms take the trunk beyond the shoulder boundary down to this
-  // fraction of stature below the arm's underside at the boundary.
+  // Lateral (T-pose) and raised arms take the trunk beyond the shoulder boundary down to
+  // this fraction of stature below the arm's underside at the boundary.
   float armpit_margin = 0.02f;
+  // An arm the horizontal slices cut off is "raised" when its upper arm (the centres of
+  // its sections over the 8 % of stature below the armpit) is held out more than this
+  // many degrees from hanging. The horizontal cut at the armpit then runs obliquely below
+  // the shoulder: it leaves the deltoid to the torso and ends the arm's skeleton lateral
+  // of the humeral head. Such an arm takes its shoulder boundary from the lateral sweep,
+  // as a T-pose arm does, unless that boundary lies beyond its armpit crease (the sweep
+  // ended early at a hole). Default 50, from 40 generated A-poses (seeds 200-239, 34-65
+  // degrees, 2026-12-24), each extracted both ways: on the 24 above 50 the boundary moved
+  // the shoulders from 2.9 to 1.0 % of stature off on average (one body worse) and
+  // labelled more vertices alike on 22; on the 9 from 40 to 50 it helped too (2.5 -> 0.9),
+  // on the 7 below 40 it did not (1.6 -> 2.1). The MakeHuman A-poses (43-46 degrees) are
+  // better cut at the armpit: their shoulders 1.1-1.8 % of the score's diagonal off, 1.8-2.4
+  // with the boundary (a gate of 40).
+  float raised_arm_degrees = 50.0f;
   // Crotch heights outside this range (fractions of stature above the floor) mean the
   // legs were not seen separating (skirt, coat) or the shape is no standing body. 0.2:
   // cartoon proportions (a head a third of the stature) on bent knees put the crotch at
@@ -73,7 +89,11 @@ struct SegmentationOptions {
   float proportional_crotch = 0.46f;
 };
 
-enum class ArmMethod : uint8_t { Vertical, Lateral };
+// How an arm was cut off the trunk: by the horizontal slices at the armpit (Vertical);
+// found by them but held out past SegmentationOptions::raised_arm_degrees, so cut at the
+// lateral sweep's shoulder boundary (Raised); or by the lateral sweep alone (Lateral,
+// a T-pose).
+enum class ArmMethod : uint8_t { Vertical, Raised, Lateral };
 
 struct SlicePlaneStats {
   float height = 0;  // canonical z
@@ -93,10 +113,14 @@ struct Segmentation {
   float crotch_z = 0;
   float sole_z[2] = {0, 0};            // left, right: each leg's lowest point (a foot
                                        // lifted off the floor, a shorter leg, has its own)
-  float armpit_z[2] = {0, 0};          // left, right: armpit cut, or the arm's underside at
-                                       // the shoulder boundary (lateral arms)
-  float shoulder_boundary_x[2] = {0, 0};  // left, right (lateral arms), canonical x
+  float armpit_z[2] = {0, 0};          // left, right: armpit cut (vertical and raised arms),
+                                       // or the arm's underside at the shoulder boundary
+                                       // (lateral arms)
+  float shoulder_boundary_x[2] = {0, 0};  // left, right (raised and lateral arms), canonical x
   ArmMethod arm_method[2] = {ArmMethod::Vertical, ArmMethod::Vertical};
+  // left, right: the upper arm's slant from vertical in degrees, as the horizontal slices
+  // show it (upper_arm_degrees); 90 for lateral arms, which they do not cut off.
+  float arm_degrees[2] = {90, 90};
   std::string crotch_source;  // "slices", "inner shell", "hip height", "proportions"
   std::vector<std::string> warnings;
   std::vector<SlicePlaneStats> profile;

@@ -80,7 +80,14 @@ void write_debug(const std::string& dir, const Mesh& mesh, const ExtractResult& 
   nlohmann::json planes = nlohmann::json::array();
   for (const SlicePlaneStats& p : s.profile)
     planes.push_back({{"height", p.height}, {"loops", p.loops}, {"regions", p.regions}, {"areas", p.region_areas}});
-  auto method = [](ArmMethod m) { return m == ArmMethod::Vertical ? "horizontal slices" : "lateral slices"; };
+  auto method = [](ArmMethod m) {
+    switch (m) {
+      case ArmMethod::Vertical: return "horizontal slices";
+      case ArmMethod::Raised: return "horizontal slices, raised: lateral slices at the shoulder";
+      case ArmMethod::Lateral: return "lateral slices";
+    }
+    return "";
+  };
   write_json(dir + "/slice_profile.json",
              {{"frame", "canonical: +x anatomical right, +y forward, +z up, z = 0 at the lowest point; input units"},
               {"stature", r.frame.stature},
@@ -89,6 +96,7 @@ void write_debug(const std::string& dir, const Mesh& mesh, const ExtractResult& 
               {"armpit_height", {{"left", s.armpit_z[0]}, {"right", s.armpit_z[1]}}},
               {"shoulder_boundary_x", {{"left", s.shoulder_boundary_x[0]}, {"right", s.shoulder_boundary_x[1]}}},
               {"arm_method", {{"left", method(s.arm_method[0])}, {"right", method(s.arm_method[1])}}},
+              {"arm_degrees", {{"left", s.arm_degrees[0]}, {"right", s.arm_degrees[1]}}},
               {"planes", planes}});
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <numeric>
@@ -622,7 +623,9 @@ TEST(Synthetic, LabelsAgreeWithTheGenerator) {
     // leave both to the torso (87-90 %), and algo/limb_flesh moves the boundaries to
     // capsules around the limbs' own axes: measured 2026-12-13 on these six 97.9-98.7 %,
     // on 30 more (seeds 100-109, three poses) 95.9-99.1 %, mean 98.1 % (the lowest: A-poses
-    // with arms raised past 50 degrees, whose shoulders sit 2-4 % of stature lateral).
+    // with arms raised past 50 degrees, whose shoulders sat 2-4 % of stature lateral).
+    // With those arms' shoulder boundary from the lateral sweep (2026-12-24): these six
+    // 97.9-98.9 %, the 30 97.1-99.1 %, mean 98.3 %.
     EXPECT_GE(fraction, 0.97) << "pose " << static_cast<int>(pose) << " seed " << seed;
     RecordProperty("labels_pose" + std::to_string(static_cast<int>(pose)) + "_seed" + std::to_string(seed),
                    std::to_string(fraction));
@@ -675,6 +678,94 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
       },
       artefacts);
   EXPECT_GE(sum / bodies, 0.97);
+}
+
+TEST(Synthetic, RaisedArmsTakeTheLateralShoulderBoundary) {
+  // A-poses with the arms held 52-74 degrees out from hanging: cut at the armpit, these
+  // shoulders sat 3.7-5.5 % of stature lateral of the generator's and their deltoids went
+  // to the torso (95.9-96.6 % of vertices labelled alike). Measured 2026-12-24 with the
+  // lateral sweep's shoulder boundary: shoulders 0.8-1.6 %, labels 97.6-98.7 %.
+  for (uint64_t seed : {101u, 103u, 104u}) {
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::A}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    for (int side : {0, 1}) {
+      EXPECT_EQ(r.segmentation.arm_method[side], ArmMethod::Raised);
+      EXPECT_GT(r.segmentation.arm_degrees[side], SegmentationOptions{}.raised_arm_degrees);
+    }
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.025f * r.frame.stature) << joint_name(j);
+    EXPECT_GE(label_agreement(body, r), 0.97);
+  }
+}
+
+TEST(Synthetic, RaisedArmKeepsItsCutWhereTheLateralSweepEndsEarly) {
+  // Body 31 of `gen --count 100 --tris 30000 --random-frame --artefacts all --artefact-prob
+  // 0.5 --traits 0.5 --cartoon --seed 9001` (holes, noise, uneven density, duplicated
+  // vertices), arms 57 degrees out: the right arm's lateral sweep stopped at its hand,
+  // 28 % of stature out, far beyond the armpit crease, and the shoulder went there (17 %
+  // of the score's diagonal off). That boundary is refused and the armpit cut kept.
+  ArchiveOptions archive = every_artefact_archive(9001, 100);
+  archive.artefact_probability = 0.5f;
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 0.5f;
+  const SyntheticBody body = generate_archive_body(archive, 31);
+  Mesh mesh = body.mesh;
+  weld_and_clean(mesh, LoadOptions{});  // the duplicated vertices, as the loader does
+  const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+  EXPECT_EQ(r.segmentation.arm_method[0], ArmMethod::Raised);
+  EXPECT_EQ(r.segmentation.arm_method[1], ArmMethod::Vertical);
+  EXPECT_GT(r.segmentation.arm_degrees[1], SegmentationOptions{}.raised_arm_degrees);
+  for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+}
+
+TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
+  // `extract --debug`: labels.ply carries every vertex's part (and its colour), and
+  // slice_profile.json the loop counts and region areas of every plane and the critical
+  // heights, as the segmentation has them.
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  const SyntheticBody body = generate_body(random_body_params(104, RandomBodyOptions{.pose = Pose::A}), gen);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  const fs::path dir = fs::temp_directory_path() / ("bodyskel_debug_" + std::to_string(::getpid()));
+  OutputOptions out;
+  out.glb = out.dae = out.bvh = out.svg = false;
+  out.debug = true;
+  write_outputs(dir.string(), body.mesh, r, out);
+
+  std::ifstream ply(dir / "labels.ply", std::ios::binary);
+  std::string line, header;
+  while (std::getline(ply, line) && line != "end_header") header += line + "\n";
+  EXPECT_NE(header.find("element vertex " + std::to_string(body.mesh.vertex_count()) + "\n"), std::string::npos);
+  EXPECT_NE(header.find("property uchar part\n"), std::string::npos);
+  size_t same = 0;
+  for (uint32_t v = 0; v < body.mesh.vertex_count(); ++v) {
+    char record[16];  // x y z, red green blue, part
+    ply.read(record, sizeof record);
+    same += static_cast<uint8_t>(record[15]) == r.segmentation.vertex_part[v];
+  }
+  EXPECT_TRUE(ply.good());
+  EXPECT_EQ(same, body.mesh.vertex_count());
+
+  std::ifstream json_file(dir / "slice_profile.json");
+  const nlohmann::json profile = nlohmann::json::parse(json_file, nullptr, false);
+  ASSERT_FALSE(profile.is_discarded());
+  EXPECT_FLOAT_EQ(profile["crotch_height"].get<float>(), r.segmentation.crotch_z);
+  EXPECT_FLOAT_EQ(profile["armpit_height"]["left"].get<float>(), r.segmentation.armpit_z[0]);
+  EXPECT_EQ(profile["arm_method"]["right"], "horizontal slices, raised: lateral slices at the shoulder");
+  EXPECT_FLOAT_EQ(profile["arm_degrees"]["right"].get<float>(), r.segmentation.arm_degrees[1]);
+  const nlohmann::json& planes = profile["planes"];
+  ASSERT_EQ(planes.size(), SegmentationOptions{}.planes);
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const SlicePlaneStats& stats = r.segmentation.profile[k];
+    EXPECT_EQ(planes[k]["loops"].get<int>(), stats.loops) << k;
+    EXPECT_EQ(planes[k]["areas"].get<std::vector<float>>(), stats.region_areas) << k;
+    EXPECT_GE(stats.loops, stats.regions) << k;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Synthetic, HipsAboveAHoleAtTheCrotch) {
