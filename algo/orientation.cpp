@@ -338,7 +338,9 @@ SignedAxis detect_up(const Mesh& mesh, const LevelSetEngine& engine, const Surfa
     source = "file";
     return *mesh.meta.declared_up;
   }
-  // Last resort: torso, arms and head put more of the surface above mid-height than below.
+  // Last resort: torso, arms and head put more of the surface above mid-height than below
+  // (a guess: a dress to the floor puts more below; see BodyFrame::up_sign_guessed).
+  source = "surface";
   double mean = 0;
   for (const Vec3& p : surface.area) mean += p[up];
   mean /= static_cast<double>(std::max<size_t>(1, surface.area.size()));

@@ -88,7 +88,11 @@ struct BodyFrame {
   Vec3 forward;           // input coordinates, unit
   Vec3 left;              // anatomical left, input coordinates, unit (= up x forward)
   float stature = 0.0f;   // extent along up, input units
-  std::string up_source;       // "override", "geometry", "file"; ", tilted" appended off-axis,
+  std::string up_source;       // "override", "geometry" (feet or legs at one end), "file"
+                               // (declared by the input), "surface" (the sign from more
+                               // surface above mid-height than below, a guess), "legs"
+                               // (pipeline/extract: "surface" reversed, the legs read only
+                               // that way up); ", tilted" appended off-axis,
                                // ", rolled" when turned by the mirror plane's roll,
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)
@@ -98,6 +102,9 @@ struct BodyFrame {
   // The facing direction came from the shanks: it, and so left and right, may be reversed
   // (measured: 1 of 67 bodies with the soles cut 1-6 % of stature up, 3 at 8 %).
   bool forward_uncertain() const { return forward_source == "shanks"; }
+  // The up sign came from the surface's balance alone: no feet or legs at either end and
+  // no up declared by the file (a dress to the floor on a scan that lost its soles).
+  bool up_sign_guessed() const { return up_source.starts_with("surface"); }
 
   Vec3 to_canonical(const Vec3& p) const { return rotation * (p - origin); }
   Vec3 to_input(const Vec3& c) const { return rotation.transpose() * c + origin; }

@@ -5,8 +5,11 @@
 #include "algo/mesh_bvh.h"
 #include "algo/scan_noise.h"
 #include "algo/specks.h"
+#include "core/error.h"
 
 #include <chrono>
+#include <exception>
+#include <optional>
 
 namespace bodyskel {
 
@@ -74,19 +77,11 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   OrientationOptions orientation = opt.orientation;
   if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;
   r.frame = find_body_frame(body, engine, orientation);
-  if (r.frame.forward_uncertain())
-    r.warnings.push_back("no feet reach ahead of the shins (cut off or hidden at the floor?): the facing direction "
-                         "came from the shanks' lean and, with left and right, may be reversed; check preview.svg "
-                         "or pass --forward");
-  Mesh canonical = canonical_copy(body, r.frame);
   clock.lap("orientation");
 
   // One adjacency for the smoothing, the labels and the five part graphs (smoothing moves
-  // vertices, not edges).
-  const Csr adjacency = vertex_adjacency(canonical);
-  r.scan_smoothed = smooth_scan_noise(canonical, adjacency, r.frame.stature, opt.scan_noise);
-  clock.lap("smoothing");
-
+  // vertices, not edges; the canonical copy keeps them).
+  const Csr adjacency = vertex_adjacency(body);
   SegmentationOptions seg_opt = opt.segmentation;
   JointOptions joint_opt = opt.joints;
   if (opt.hip_height) {
@@ -94,8 +89,63 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
                                              : opt.hip_height->value / r.frame.stature;
     seg_opt.hip_height = joint_opt.hip_height = f;
   }
-  r.segmentation = segment_body(canonical, adjacency, r.frame.stature, engine, seg_opt);
+  // The body in a frame: its canonical copy, smoothed if it is a dense scan, segmented.
+  struct Framed {
+    BodyFrame frame;
+    Mesh canonical;
+    bool scan_smoothed = false;
+    Segmentation segmentation;
+  };
+  const auto read_in = [&](const BodyFrame& frame, StageClock* laps) {
+    Framed f{frame, canonical_copy(body, frame), false, {}};
+    f.scan_smoothed = smooth_scan_noise(f.canonical, adjacency, frame.stature, opt.scan_noise);
+    if (laps) laps->lap("smoothing");
+    f.segmentation = segment_body(f.canonical, adjacency, frame.stature, engine, seg_opt);
+    return f;
+  };
+  // An up sign from the surface's balance alone is a guess (BodyFrame::up_sign_guessed):
+  // where the slices read no legs that way up, or no body at all, the body is read the
+  // other way up too and taken so if its legs are read there (a dress to the floor on a
+  // scan that lost its soles puts more surface below mid-height). Not for a tilted up: the
+  // reversed read takes an input axis.
+  const auto legs_read = [](const Segmentation& s) {
+    return s.crotch_source == "slices" || s.crotch_source == "inner shell";
+  };
+  const bool may_reverse = r.frame.up_sign_guessed() && r.frame.up_source.find("tilted") == std::string::npos;
+  std::optional<Framed> read;
+  std::exception_ptr failure;
+  try {
+    read = read_in(r.frame, &clock);
+  } catch (const NotHumanoidError&) {
+    if (!may_reverse) throw;
+    failure = std::current_exception();
+  }
+  if (may_reverse && (!read || !legs_read(read->segmentation))) {
+    OrientationOptions reversed = orientation;
+    reversed.up = SignedAxis{r.frame.up.axis, -r.frame.up.sign};
+    try {
+      Framed other = read_in(find_body_frame(body, engine, reversed), nullptr);
+      if (legs_read(other.segmentation)) {
+        other.frame.up_source = "legs";
+        read = std::move(other);
+      }
+    } catch (const NotHumanoidError&) {
+      // No body that way up either: the first reading (or its error) stands.
+    }
+  }
+  if (!read) std::rethrow_exception(failure);
+  r.frame = read->frame;
+  Mesh canonical = std::move(read->canonical);
+  r.scan_smoothed = read->scan_smoothed;
+  r.segmentation = std::move(read->segmentation);
   clock.lap("segmentation");
+  if (r.frame.up_sign_guessed())
+    r.warnings.push_back("no feet or legs show at either end and the file declares no up axis: up was guessed "
+                         "from the surface's balance; pass --up if the result stands upside down");
+  if (r.frame.forward_uncertain())
+    r.warnings.push_back("no feet reach ahead of the shins (cut off or hidden at the floor?): the facing direction "
+                         "came from the shanks' lean and, with left and right, may be reversed; check preview.svg "
+                         "or pass --forward");
 
   r.skeleton = extract_curve_skeleton(canonical, adjacency, r.segmentation, engine, opt.skeleton);
   clock.lap("curve_skeleton");

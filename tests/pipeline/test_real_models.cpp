@@ -6,6 +6,7 @@
 #include "algo/mesh_bvh.h"
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
+#include "support/cut_soles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -74,6 +75,27 @@ TEST_F(RealModels, AccuracyMeetsTheTargets) {
     // No left/right swaps: the swap-free figure equals the strict one.
     EXPECT_NEAR(row["mean_core_swapfree"].get<double>(), row["mean_core"].get<double>(), 1e-9) << row["model"];
     EXPECT_TRUE(row["core_missing"].empty()) << row["model"];
+  }
+}
+
+TEST_F(RealModels, DressToTheFloorWithoutSolesStandsUpright) {
+  // mh_female_skirt with every triangle below 5 % of its height gone: no feet or legs show
+  // at either end, the OBJ declares no up, and the dress puts more of the surface below
+  // mid-height than above, so the surface's balance read it upside down (39.7 % mean core
+  // error). The slices read its legs (inside the dress) only the right way up, and that
+  // reading is kept: measured 2026-12-24, 1.50 %.
+  const ExtractResult& intact = results_->at("mh_female_skirt");
+  const Mesh mesh = test::cut_soles(meshes_->at("mh_female_skirt"), intact.frame.up.vector(), 0.05f);
+  const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+  EXPECT_EQ(r.frame.up, intact.frame.up);
+  EXPECT_EQ(r.frame.up_source, "legs");
+  EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+  // Every joint where it was intact but the feet, which lost their toes.
+  for (int j = 0; j < kJointCount; ++j) {
+    const Joint joint = static_cast<Joint>(j);
+    if (joint == Joint::LeftFoot || joint == Joint::RightFoot) continue;
+    EXPECT_LT((r.joints.position[j] - intact.joints.position[j]).norm(), 0.05f * intact.frame.stature)
+        << joint_name(joint);
   }
 }
 

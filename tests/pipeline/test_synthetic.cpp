@@ -22,6 +22,7 @@
 #include "io/mesh_cleanup.h"
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
+#include "support/cut_soles.h"
 #include "support/mesh_pieces.h"
 #include "support/rotations.h"
 
@@ -283,20 +284,9 @@ TEST(Synthetic, ForwardOrBackLeanWithoutAFloorIsTurnedUpright) {
       {", balanced", 1.5f, 0.005f});
 }
 
-// The body with every triangle below `fraction` of its stature above its lowest point
-// gone, and their vertices with them, as the loader leaves a scan that lost its feet at
-// the floor.
+// The body without its soles: every triangle below `fraction` of its stature gone.
 Mesh cut_soles(const SyntheticBody& body, float fraction) {
-  const Vec3 up = body.up.vector();
-  float floor = std::numeric_limits<float>::infinity(), top = -floor;
-  for (const Vec3& p : body.mesh.positions) floor = std::min(floor, p.dot(up)), top = std::max(top, p.dot(up));
-  const float cut = floor + fraction * (top - floor);
-  Mesh footless = body.mesh;
-  std::erase_if(footless.triangles, [&](const Tri& t) {
-    return std::any_of(t.begin(), t.end(), [&](uint32_t v) { return footless.positions[v].dot(up) < cut; });
-  });
-  weld_and_clean(footless, LoadOptions{});
-  return footless;
+  return test::cut_soles(body.mesh, body.up.vector(), fraction);
 }
 
 TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
