@@ -172,16 +172,18 @@ double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3
 
 // Planes across `dir` at `spacing`, sliced and read into regions that keep any outline (a
 // noisy scan's foot outline is ragged, but still a foot), with the raw slice segments.
+// `inner`: a loop around others is dropped, not merged with them (CrossSectionOptions::inner).
 struct LooseSections {
   LevelSets sets;
   std::vector<PlaneSection> planes;
 };
 LooseSections loose_sections(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& dir,
-                             const LevelSpacing& spacing, float scale) {
+                             const LevelSpacing& spacing, float scale, bool inner) {
   LooseSections out;
   out.sets = engine.compute(LevelSetQuery::slices(mesh, dir, spacing));
   CrossSectionOptions options;
   options.min_circularity = 0;
+  options.inner = inner;
   out.planes = build_cross_sections(out.sets, PlaneBasis::for_direction(dir), scale, options);
   return out;
 }
@@ -190,7 +192,10 @@ LooseSections loose_sections(const Mesh& mesh, const LevelSetEngine& engine, con
 // pass: the area-weighted mean of the regions' centroids (area, not curve length: a
 // crumpled noisy contour, a densely meshed shoe, is many times longer than its outline),
 // and their area. Where a plane has no closed region (a low-poly or torn mesh), the
-// length-weighted mean of its slice segments, area 0.
+// length-weighted mean of its slice segments, area 0. A skirt's or dress's loop around
+// the legs is dropped: the legs inside it count (with their hem below the knees, 37 of 240
+// generated bodies with a skirt and the soles cut 1-8 % up faced backwards, 7 without it,
+// as without the skirt; the MakeHuman dress's shins outweighed its feet).
 struct SectionCentre {
   Vec3 centre = Vec3::Zero();
   float area = 0;
@@ -198,7 +203,7 @@ struct SectionCentre {
 
 std::array<SectionCentre, 2> section_centres(const Mesh& mesh, const LevelSetEngine& engine, const Vec3& up,
                                              float lo, float step, float stature) {
-  const auto [sets, planes] = loose_sections(mesh, engine, up, LevelSpacing{lo, step, 2}, stature);
+  const auto [sets, planes] = loose_sections(mesh, engine, up, LevelSpacing{lo, step, 2}, stature, true);
   const PlaneBasis basis = PlaneBasis::for_direction(up);
   std::array<SectionCentre, 2> out;
   for (uint32_t k = 0; k < 2; ++k) {
@@ -252,7 +257,7 @@ EndSections end_sections(const Mesh& mesh, const LevelSetEngine& engine, const A
   const float extent = box.hi[a] - box.lo[a];
   const Vec3 dir = Vec3::Unit(a);
   const LevelSpacing spacing{box.lo[a] + 0.03f * extent, 0.94f * extent, 2};
-  const std::vector<PlaneSection> planes = loose_sections(mesh, engine, dir, spacing, extent).planes;
+  const std::vector<PlaneSection> planes = loose_sections(mesh, engine, dir, spacing, extent, false).planes;
   EndSections out;
   for (int end = 0; end < 2; ++end) {
     const std::vector<float> areas = body_region_areas(planes[end]);
@@ -280,7 +285,7 @@ std::optional<int> legs_end(const Mesh& mesh, const LevelSetEngine& engine, cons
   for (int end = 0; end < 2; ++end) {
     const float first = end == 0 ? box.lo[a] + kLegPlanes.front() * extent : box.hi[a] - kLegPlanes.back() * extent;
     const LevelSpacing spacing{first, step * extent, static_cast<uint32_t>(kLegPlanes.size())};
-    for (const PlaneSection& plane : loose_sections(mesh, engine, Vec3::Unit(a), spacing, extent).planes) {
+    for (const PlaneSection& plane : loose_sections(mesh, engine, Vec3::Unit(a), spacing, extent, false).planes) {
       const std::vector<float> areas = body_region_areas(plane);
       pairs[end] += areas.size() == 2 && areas[1] >= kLegPairRatio * areas[0];
     }
@@ -498,9 +503,10 @@ constexpr float kFeetAheadMin = 0.012f;
 // times a shin's; where the feet are cut off, the lowest section is an ankle's stub, about
 // half the shin's, and the centres' offset reads the shank's slant instead, which points
 // the other way (measured 2026-12-24 on 60 generated bodies and the seven real models:
-// intact 2.4-6.4 for nine in ten, the lowest 0.15 under a floor-length dress; soles cut 2-8
-// % of stature up, 0.4-0.6 for most, at most 3.0, and the feet's offset wrong in one in
-// three, cesiumman's and ninja's by more than kFeetAheadMin). Sections that close nowhere
+// intact 2.4-6.4 for nine in ten, the lowest 0.15 under a floor-length dress before
+// section_centres dropped the dress's loop; soles cut 2-8 % of stature up, 0.4-0.6 for
+// most, at most 3.0, and the feet's offset wrong in one in three, cesiumman's and ninja's
+// by more than kFeetAheadMin). Sections that close nowhere
 // (area 0 on both: a torn or low-poly mesh) leave it to the feet's offset.
 constexpr float kFeetAreaOverShins = 1.5f;
 constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;

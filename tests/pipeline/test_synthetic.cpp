@@ -327,6 +327,25 @@ TEST(Synthetic, FeetCutOffFaceForwardFromTheShanks) {
   }
 }
 
+TEST(Synthetic, FeetCutOffUnderASkirtFaceForwardFromTheLegsInside) {
+  // The same with a skirt hanging past the knees: its loop's centre stood for the knees'
+  // and 4 of these 16 bodies faced backwards (37 of 240 over cut heights of 1-8 %). The
+  // facing sections drop a loop around others, so the legs inside the skirt decide
+  // (measured 2026-12-24: 7 of 240, all one cartoon, seed 225, at every cut height, as
+  // without a skirt).
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  gen.artefacts.skirt = true;
+  for (uint64_t seed = 200; seed < 216; ++seed) {
+    RandomBodyOptions options;
+    options.trait_probability = 0.5f;
+    options.cartoon = seed % 2 == 1;
+    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+    const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
+    EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f) << "seed " << seed;
+  }
+}
+
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
   // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
