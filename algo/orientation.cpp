@@ -600,9 +600,11 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   if (!opt.up && opt.floor_normal) {
     const Vec3 floor = opt.floor_normal->normalized();
     if (std::abs(floor.dot(up)) >= std::cos(opt.floor_max_deg * kDegree)) {
-      up = floor.dot(up) >= 0 ? floor : Vec3(-floor);
+      // A guessed sign yields to the side of the floor the body is on.
+      const bool guessed = frame.up_sign_guessed();
+      up = floor.dot(up) >= 0 || guessed ? floor : Vec3(-floor);
       frame.up = nearest_axis(up);
-      frame.up_source += ", floor";
+      frame.up_source = guessed ? "floor" : frame.up_source + ", floor";
       on_floor = true;
     }
   }

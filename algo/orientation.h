@@ -49,8 +49,10 @@ struct OrientationOptions {
   // bodies rolled 4, 8 and 10 degrees, 3.5-4.5, 7.5-8.5 and 9.5-10.5. Default 2.
   float roll_snap_deg = 2.0f;
   // The normal of a floor the body stands on, if the input had one (extract_skeleton
-  // passes drop_specks' ground plane): a detected up within floor_max_deg of its line
-  // becomes it, with the detected sign, and the roll above is not searched. The floor
+  // passes drop_specks' ground plane, its normal towards the body): a detected up within
+  // floor_max_deg of its line becomes it, with the detected sign, or the floor's where
+  // that sign was a guess (BodyFrame::up_sign_guessed: up_source "floor"), and the roll
+  // above is not searched. The floor
   // gives up to its fit's precision, the body's shape only to its own lean: up an input
   // axis within axis_snap_deg of a scan leaning forward 8-12 degrees, 0.2-0.3 % of
   // stature lost per joint; the principal axes lean with bent knees or a head held
@@ -92,7 +94,8 @@ struct BodyFrame {
                                // (declared by the input), "surface" (the sign from more
                                // surface above mid-height than below, a guess), "legs"
                                // (pipeline/extract: "surface" reversed, the legs read only
-                               // that way up); ", tilted" appended off-axis,
+                               // that way up), "floor" (a "surface" sign replaced by the
+                               // floor's side the body stands on); ", tilted" appended off-axis,
                                // ", rolled" when turned by the mirror plane's roll,
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)

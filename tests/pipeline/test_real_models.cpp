@@ -7,6 +7,7 @@
 #include "pipeline/extract.h"
 #include "pipeline/outputs.h"
 #include "support/cut_soles.h"
+#include "support/mesh_pieces.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 namespace bodyskel {
 namespace {
@@ -97,6 +99,25 @@ TEST_F(RealModels, DressToTheFloorWithoutSolesStandsUpright) {
     EXPECT_LT((r.joints.position[j] - intact.joints.position[j]).norm(), 0.05f * intact.frame.stature)
         << joint_name(joint);
   }
+}
+
+TEST_F(RealModels, DressToTheFloorWithoutSolesOnAFloorStandsOnIt) {
+  // The same on a floor 1 % of its height below the cut (a separate sheet three statures
+  // across): the up sign, a guess from the surface's balance, is the floor's side the body
+  // stands on.
+  const ExtractResult& intact = results_->at("mh_female_skirt");
+  const Vec3 up = intact.frame.up.vector();
+  Mesh mesh = test::cut_soles(meshes_->at("mh_female_skirt"), up, 0.05f);
+  float lowest = std::numeric_limits<float>::infinity();
+  for (const Vec3& p : mesh.positions) lowest = std::min(lowest, p.dot(up));
+  const float H = intact.frame.stature;
+  const Vec3 a = intact.frame.forward, b = up.cross(a);
+  const Vec3 corner = (lowest - 0.01f * H) * up - 1.5f * H * (a + b);
+  test::add_grid(mesh, 60, [&](float u, float v) { return Vec3(corner + 3 * H * (u * a + v * b)); });
+  const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+  EXPECT_EQ(r.frame.up, intact.frame.up);
+  EXPECT_EQ(r.frame.up_source, "floor");
+  EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
 }
 
 TEST_F(RealModels, WristsAtTheNeckPastThePalm) {
