@@ -307,6 +307,24 @@ TEST(Synthetic, FeetCutOffWarnThatTheFacingMayBeReversed) {
   EXPECT_TRUE(warned(r, "facing direction"));
 }
 
+// Bodies of seeds [first, last) (traits 0.5, every other one a cartoon, 20k triangles,
+// `artefacts`) with their soles cut 4 % of stature up: each faces forward, and its facing
+// came from `source`.
+void expect_facing_without_soles(uint64_t first, uint64_t last, const Artefacts& artefacts, const char* source) {
+  GenOptions gen;
+  gen.target_triangles = 20000;
+  gen.artefacts = artefacts;
+  for (uint64_t seed = first; seed < last; ++seed) {
+    RandomBodyOptions options;
+    options.trait_probability = 0.5f;
+    options.cartoon = seed % 2 == 1;
+    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+    const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
+    EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f) << "seed " << seed;
+    EXPECT_EQ(r.frame.forward_source, source) << "seed " << seed;
+  }
+}
+
 TEST(Synthetic, FeetCutOffFaceForwardFromTheShanks) {
   // With the soles cut 4 % of stature up, the feet's section centre no longer lies ahead of
   // the shins': the ankles' stubs sit behind the knees, so it read the shanks' forward lean
@@ -314,17 +332,7 @@ TEST(Synthetic, FeetCutOffFaceForwardFromTheShanks) {
   // visible feet the knees' lean ahead of the ankles decides
   // (measured 2026-12-24, soles cut 1-8 % up: 1-3 of 67 bodies wrong per height, the
   // feet's offset 13-21 of 60).
-  GenOptions gen;
-  gen.target_triangles = 20000;
-  for (uint64_t seed = 200; seed < 210; ++seed) {
-    RandomBodyOptions options;
-    options.trait_probability = 0.5f;
-    options.cartoon = seed % 2 == 1;
-    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
-    const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
-    EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f) << "seed " << seed;
-    EXPECT_EQ(r.frame.forward_source, "shanks") << "seed " << seed;
-  }
+  expect_facing_without_soles(200, 210, Artefacts{}, "shanks");
 }
 
 TEST(Synthetic, FeetCutOffUnderASkirtFaceForwardFromTheLegsInside) {
@@ -333,17 +341,9 @@ TEST(Synthetic, FeetCutOffUnderASkirtFaceForwardFromTheLegsInside) {
   // facing sections drop a loop around others, so the legs inside the skirt decide
   // (measured 2026-12-24: 7 of 240, all one cartoon, seed 225, at every cut height, as
   // without a skirt).
-  GenOptions gen;
-  gen.target_triangles = 20000;
-  gen.artefacts.skirt = true;
-  for (uint64_t seed = 200; seed < 216; ++seed) {
-    RandomBodyOptions options;
-    options.trait_probability = 0.5f;
-    options.cartoon = seed % 2 == 1;
-    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
-    const ExtractResult r = extract_skeleton(cut_soles(body, 0.04f), test::tbb_engine());
-    EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f) << "seed " << seed;
-  }
+  Artefacts skirt;
+  skirt.skirt = true;
+  expect_facing_without_soles(200, 216, skirt, "shanks");
 }
 
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
