@@ -231,6 +231,10 @@ std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
   return std::atan((zc / zz).norm()) * 180.0f / std::numbers::pi_v<float>;
 }
 
+// Two arms' slants (upper_arm_degrees) this close are one symmetric pose's: their mean
+// decides for both. An asymmetric pose (one arm hanging, one raised) differs by more.
+constexpr float kMirroredArmsDegrees = 10.0f;
+
 // Distance from the mirror plane of arm component c's inner edge on the highest plane
 // below its armpit where it has a section: the armpit crease, where the horizontal cut
 // found the arm free of the trunk.
@@ -444,15 +448,23 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   const uint32_t crotch_plane = run.plane_of(seg.crotch_z);
 
   // Arms: vertical where the sweep found them and they hang below raised_arm_degrees;
-  // the shoulder boundary from the lateral sweep otherwise.
+  // the shoulder boundary from the lateral sweep otherwise. Two arms within
+  // kMirroredArmsDegrees of each other are held alike (a symmetric pose): their mean slant
+  // decides for both, so that noise near the gate does not cut them two ways.
+  std::optional<float> slant[2];
+  for (int side : {kLeft, kRight})
+    if (reading.crotch_ok() && reading.arm[side] != kNone) {
+      slant[side] = upper_arm_degrees(run, reading.arm[side]);
+      if (slant[side]) seg.arm_degrees[side] = *slant[side];
+    }
+  if (slant[kLeft] && slant[kRight] && std::abs(*slant[kLeft] - *slant[kRight]) < kMirroredArmsDegrees)
+    slant[kLeft] = slant[kRight] = 0.5f * (*slant[kLeft] + *slant[kRight]);
   for (int side : {kLeft, kRight}) {
     const bool sliced = reading.crotch_ok() && reading.arm[side] != kNone;
     if (sliced) {
       seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
-      const std::optional<float> degrees = upper_arm_degrees(run, reading.arm[side]);
       seg.arm_method[side] = ArmMethod::Vertical;
-      if (degrees) seg.arm_degrees[side] = *degrees;
-      if (!degrees || *degrees <= opt.raised_arm_degrees) continue;
+      if (!slant[side] || *slant[side] <= opt.raised_arm_degrees) continue;
     }
     std::optional<LateralBoundary> boundary = lateral_boundary(mesh, engine, side, stature, opt);
     // A raised arm's shoulder lies medial of its armpit crease; a lateral boundary out

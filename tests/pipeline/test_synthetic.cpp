@@ -731,6 +731,22 @@ TEST(Synthetic, RaisedArmKeepsItsCutWhereTheLateralSweepEndsEarly) {
     EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
 }
 
+TEST(Synthetic, MirroredArmsAreCutAlike) {
+  // A-poses with every artefact but duplicated vertices whose two arms measure 48.8 / 51.3,
+  // 50.2 / 49.9 and 50.5 / 49.7 degrees out: one arm was cut at the armpit, the other at
+  // the lateral shoulder boundary (raised_arm_degrees 50), and the skeleton came out
+  // lopsided. Slants within kMirroredArmsDegrees of each other decide together.
+  GenOptions gen;
+  gen.target_triangles = 30000;
+  gen.artefacts = Artefacts::all();
+  gen.artefacts.duplicate_vertices = false;
+  for (uint64_t seed : {204u, 247u, 248u}) {
+    const SyntheticBody body = generate_body(random_body_params(seed, RandomBodyOptions{.pose = Pose::A}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_EQ(r.segmentation.arm_method[0], r.segmentation.arm_method[1]) << "seed " << seed;
+  }
+}
+
 TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
   // `extract --debug`: labels.ply carries every vertex's part (and its colour), and
   // slice_profile.json the loop counts and region areas of every plane and the critical
