@@ -457,8 +457,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       slant[side] = upper_arm_degrees(run, reading.arm[side]);
       if (slant[side]) seg.arm_degrees[side] = *slant[side];
     }
-  if (slant[kLeft] && slant[kRight] && std::abs(*slant[kLeft] - *slant[kRight]) < kMirroredArmsDegrees)
-    slant[kLeft] = slant[kRight] = 0.5f * (*slant[kLeft] + *slant[kRight]);
+  const bool mirrored =
+      slant[kLeft] && slant[kRight] && std::abs(*slant[kLeft] - *slant[kRight]) < kMirroredArmsDegrees;
+  if (mirrored) slant[kLeft] = slant[kRight] = 0.5f * (*slant[kLeft] + *slant[kRight]);
+  bool refused[2] = {false, false};
   for (int side : {kLeft, kRight}) {
     const bool sliced = reading.crotch_ok() && reading.arm[side] != kNone;
     if (sliced) {
@@ -468,14 +470,28 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     }
     std::optional<LateralBoundary> boundary = lateral_boundary(mesh, engine, side, stature, opt);
     // A raised arm's shoulder lies medial of its armpit crease; a lateral boundary out
-    // beyond it ended early (at a hole, a cuff): keep the cut, as without a boundary.
-    if (sliced && (!boundary || std::abs(boundary->x) > arm_inner_x(run, reading.arm[side]))) continue;
+    // beyond it ended early (at a hole, a cuff): refused, as if there were none (the cut
+    // stays, unless its twin lends its boundary below).
+    if (sliced && (!boundary || std::abs(boundary->x) > arm_inner_x(run, reading.arm[side]))) {
+      refused[side] = true;
+      continue;
+    }
     if (!boundary)
       throw NotHumanoidError("segmentation", std::string("no ") + (side == kLeft ? "left" : "right") +
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
     seg.arm_method[side] = sliced ? ArmMethod::Raised : ArmMethod::Lateral;
     seg.shoulder_boundary_x[side] = boundary->x;
     if (!sliced) seg.armpit_z[side] = boundary->underside;
+  }
+  // A raised arm whose own boundary was refused takes its mirrored twin's, reflected in
+  // the mirror plane (x = 0), where that lies medial of its own armpit crease.
+  for (int side : {kLeft, kRight}) {
+    const int other = 1 - side;
+    if (refused[side] && mirrored && seg.arm_method[other] == ArmMethod::Raised &&
+        std::abs(seg.shoulder_boundary_x[other]) <= arm_inner_x(run, reading.arm[side])) {
+      seg.arm_method[side] = ArmMethod::Raised;
+      seg.shoulder_boundary_x[side] = -seg.shoulder_boundary_x[other];
+    }
   }
 
   // Where a lateral (T-pose) or raised arm is: beyond its shoulder boundary; a T-pose arm

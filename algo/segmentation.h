@@ -68,7 +68,8 @@ struct SegmentationOptions {
   // the shoulder: it leaves the deltoid to the torso and ends the arm's skeleton lateral
   // of the humeral head. Such an arm takes its shoulder boundary from the lateral sweep,
   // as a T-pose arm does, unless that boundary lies beyond its armpit crease (the sweep
-  // ended early at a hole). Two arms within 10 degrees of each other go by their mean. Default 50, from 40 generated A-poses (seeds 200-239, 34-65
+  // ended early at a hole): then it takes its twin's, reflected, or else keeps the cut.
+  // Two arms within 10 degrees of each other go by their mean, and are twins. Default 50, from 40 generated A-poses (seeds 200-239, 34-65
   // degrees, 2026-12-24), each extracted both ways: on the 24 above 50 the boundary moved
   // the shoulders from 2.9 to 1.0 % of stature off on average (one body worse) and
   // labelled more vertices alike on 22; on the 9 from 40 to 50 it helped too (2.5 -> 0.9),

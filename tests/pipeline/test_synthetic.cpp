@@ -710,12 +710,14 @@ TEST(Synthetic, RaisedArmsTakeTheLateralShoulderBoundary) {
   }
 }
 
-TEST(Synthetic, RaisedArmKeepsItsCutWhereTheLateralSweepEndsEarly) {
+TEST(Synthetic, RaisedArmRefusesABoundaryPastItsArmpitCrease) {
   // Body 31 of `gen --count 100 --tris 30000 --random-frame --artefacts all --artefact-prob
   // 0.5 --traits 0.5 --cartoon --seed 9001` (holes, noise, uneven density, duplicated
-  // vertices), arms 57 degrees out: the right arm's lateral sweep stopped at its hand,
+  // vertices), arms 56-57 degrees out: the right arm's lateral sweep stopped at its hand,
   // 28 % of stature out, far beyond the armpit crease, and the shoulder went there (17 %
-  // of the score's diagonal off). That boundary is refused and the armpit cut kept.
+  // of the score's diagonal off). That boundary is refused; the arms are held alike, so
+  // the right takes the left's, reflected (measured 2026-12-24: right shoulder 0.72 % of
+  // the diagonal off; with the armpit cut kept instead, 2.43 %).
   ArchiveOptions archive = every_artefact_archive(9001, 100);
   archive.artefact_probability = 0.5f;
   archive.body.cartoon = true;
@@ -725,10 +727,10 @@ TEST(Synthetic, RaisedArmKeepsItsCutWhereTheLateralSweepEndsEarly) {
   weld_and_clean(mesh, LoadOptions{});  // the duplicated vertices, as the loader does
   const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
   EXPECT_EQ(r.segmentation.arm_method[0], ArmMethod::Raised);
-  EXPECT_EQ(r.segmentation.arm_method[1], ArmMethod::Vertical);
-  EXPECT_GT(r.segmentation.arm_degrees[1], SegmentationOptions{}.raised_arm_degrees);
+  EXPECT_EQ(r.segmentation.arm_method[1], ArmMethod::Raised);
+  EXPECT_FLOAT_EQ(r.segmentation.shoulder_boundary_x[1], -r.segmentation.shoulder_boundary_x[0]);
   for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
-    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.025f * r.frame.stature) << joint_name(j);
 }
 
 TEST(Synthetic, MirroredArmsAreCutAlike) {
