@@ -41,18 +41,23 @@ struct SweepRun {
     const uint32_t c = sweep.region_component[k][j];
     return c != kNone && sweep.owner(c, k) == family;
   }
+  // Calls f(region) for every region on plane k whose component is `family` there.
+  template <typename F>
+  void for_family(uint32_t k, uint32_t family, F&& f) const {
+    for (size_t j = 0; j < planes[k].regions.size(); ++j)
+      if (of_family(k, j, family)) f(planes[k].regions[j]);
+  }
   // Area of the regions on plane k whose component is `family` at that plane.
   float family_area(uint32_t k, uint32_t family) const {
     float area = 0;
-    for (size_t j = 0; j < planes[k].regions.size(); ++j)
-      if (of_family(k, j, family)) area += planes[k].regions[j].area;
+    for_family(k, family, [&](const Region& r) { area += r.area; });
     return area;
   }
   // Whether a region of `family` on plane k was closed across a gap (a hole there).
   bool family_torn(uint32_t k, uint32_t family) const {
-    for (size_t j = 0; j < planes[k].regions.size(); ++j)
-      if (of_family(k, j, family) && planes[k].loops[planes[k].regions[j].loops[0]].gap_closed) return true;
-    return false;
+    bool torn = false;
+    for_family(k, family, [&](const Region& r) { torn = torn || planes[k].loops[r.loops[0]].gap_closed; });
+    return torn;
   }
   // First plane at which a and b belong to one component; kNone if never.
   uint32_t join_plane(uint32_t a, uint32_t b) const {
@@ -103,18 +108,17 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
   const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
                                          run.family_area(k - 1, run.sweep.owner(b, k - 1)));
   const PlaneSection& plane = run.planes[k];
-  for (size_t j = 0; j < plane.regions.size(); ++j) {
-    if (!run.of_family(k, j, run.sweep.owner(a, k))) continue;
-    const Region& region = plane.regions[j];
+  bool enclosed = false;
+  run.for_family(k, run.sweep.owner(a, k), [&](const Region& region) {
     const Loop& outer = plane.loops[region.loops[0]];
     int inside = 0;
     for (size_t i = 1; i < region.loops.size(); ++i) {
       const Loop& loop = plane.loops[region.loops[i]];
       inside += loop.area > leg_area && point_in_polygon(outer.points, loop.centroid);
     }
-    if (inside >= 2) return true;
-  }
-  return false;
+    enclosed = enclosed || inside >= 2;
+  });
+  return enclosed;
 }
 
 // The crotch plane for legs a and b that join at plane `join`. A hole at the crotch tears
@@ -210,14 +214,9 @@ std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
   const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
   std::vector<std::pair<float, Vec2>> centres;  // (height, centre)
   for (uint32_t k = bottom; k <= top; ++k) {
-    const uint32_t family = run.sweep.owner(c, k);
     Vec2 sum = Vec2::Zero();
     float area = 0;
-    for (size_t j = 0; j < run.planes[k].regions.size(); ++j)
-      if (run.of_family(k, j, family)) {
-        const Region& region = run.planes[k].regions[j];
-        sum += region.area * region.centroid, area += region.area;
-      }
+    run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) { sum += r.area * r.centroid, area += r.area; });
     if (area > 0) centres.emplace_back(run.planes[k].value, sum / area);
   }
   if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
@@ -241,14 +240,10 @@ constexpr float kMirroredArmsDegrees = 10.0f;
 float arm_inner_x(const SweepRun& run, uint32_t c) {
   const SweepComponent& arm = run.sweep.components[c];
   float inner = std::numeric_limits<float>::infinity();
-  for (uint32_t k = arm.merge_plane; k-- > arm.birth_plane && inner == std::numeric_limits<float>::infinity();) {
-    const uint32_t family = run.sweep.owner(c, k);
-    for (size_t j = 0; j < run.planes[k].regions.size(); ++j)
-      if (run.of_family(k, j, family)) {
-        const Region& region = run.planes[k].regions[j];
-        inner = std::min(inner, region.lo.x() > 0 ? region.lo.x() : region.hi.x() < 0 ? -region.hi.x() : 0.0f);
-      }
-  }
+  for (uint32_t k = arm.merge_plane; k-- > arm.birth_plane && inner == std::numeric_limits<float>::infinity();)
+    run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) {
+      inner = std::min(inner, r.lo.x() > 0 ? r.lo.x() : r.hi.x() < 0 ? -r.hi.x() : 0.0f);
+    });
   return inner;
 }
 
@@ -315,14 +310,10 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
     // The arm's regions on the planes before (in-plane axes (y, z) for x slices).
     std::vector<float> lows;
     for (uint32_t i = k - 1; i > comps[hand].birth_plane && lows.size() < kUndersidePlanes; --i) {
-      const uint32_t arm = run.sweep.owner(hand, i);
       float low = std::numeric_limits<float>::infinity();
-      for (size_t j = 0; j < run.planes[i].regions.size(); ++j)
-        if (run.of_family(i, j, arm)) {
-          // e2 is +z or -z depending on the sweep's direction.
-          const Region& region = run.planes[i].regions[j];
-          low = std::min({low, region.lo.y() * e2z, region.hi.y() * e2z});
-        }
+      // e2 is +z or -z depending on the sweep's direction.
+      run.for_family(i, run.sweep.owner(hand, i),
+                     [&](const Region& r) { low = std::min({low, r.lo.y() * e2z, r.hi.y() * e2z}); });
       if (low < std::numeric_limits<float>::infinity()) lows.push_back(low);
     }
     if (lows.empty()) return std::nullopt;
