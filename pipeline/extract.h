@@ -57,7 +57,11 @@ struct ExtractResult {
 
 // `mesh` must be welded (coincident vertices merged), as load_mesh returns it: the method
 // reads the body's topology from shared vertices, and triangle soup has none.
-// Throws NotHumanoidError when a stage finds the mesh is no standing humanoid.
+// Where the up sign was only guessed (BodyFrame::up_sign_guessed) and the segmentation
+// reads no legs that way up, the body is segmented the other way up too, and that reading
+// kept if it reads them (up_source "legs").
+// Throws NotHumanoidError when a stage finds the mesh is no standing humanoid (either
+// way up, where both were tried: the first way's error).
 ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, const ExtractOptions& options = {});
 
 }  // namespace bodyskel
