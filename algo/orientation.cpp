@@ -506,8 +506,8 @@ constexpr float kFeetAheadMin = 0.012f;
 // intact 2.4-6.4 for nine in ten, the lowest 0.15 under a floor-length dress before
 // section_centres dropped the dress's loop; soles cut 2-8 % of stature up, 0.4-0.6 for
 // most, at most 3.0, and the feet's offset wrong in one in three, cesiumman's and ninja's
-// by more than kFeetAheadMin). Sections that close nowhere
-// (area 0 on both: a torn or low-poly mesh) leave it to the feet's offset.
+// by more than kFeetAheadMin). Sections that close nowhere (area 0 on both: a torn or
+// low-poly mesh) leave it to the feet's offset.
 constexpr float kFeetAreaOverShins = 1.5f;
 constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;
 // Without the feet, the knees (kKneesHeight above the lowest point) lie ahead of the

@@ -52,11 +52,11 @@ struct OrientationOptions {
   // passes drop_specks' ground plane, its normal towards the body): a detected up within
   // floor_max_deg of its line becomes it, with the detected sign, or the floor's where
   // that sign was a guess (BodyFrame::up_sign_guessed: up_source "floor"), and the roll
-  // above is not searched. The floor
-  // gives up to its fit's precision, the body's shape only to its own lean: up an input
-  // axis within axis_snap_deg of a scan leaning forward 8-12 degrees, 0.2-0.3 % of
-  // stature lost per joint; the principal axes lean with bent knees or a head held
-  // forward. 30 degrees: a wall's normal lies square to up. Default: none.
+  // above is not searched. The floor gives up to its fit's precision, the body's shape
+  // only to its own lean: up an input axis within axis_snap_deg of a scan leaning forward
+  // 8-12 degrees, 0.2-0.3 % of stature lost per joint; the principal axes lean with bent
+  // knees or a head held forward. 30 degrees: a wall's normal lies square to up. Default:
+  // none.
   std::optional<Vec3> floor_normal;
   float floor_max_deg = 30.0f;
   // A detected up not taken from a floor turns about the lateral axis when the body's
@@ -95,8 +95,8 @@ struct BodyFrame {
                                // surface above mid-height than below, a guess), "legs"
                                // (pipeline/extract: "surface" reversed, the legs read only
                                // that way up), "floor" (a "surface" sign replaced by the
-                               // floor's side the body stands on); ", tilted" appended off-axis,
-                               // ", rolled" when turned by the mirror plane's roll,
+                               // floor's side the body stands on); ", tilted" appended
+                               // off-axis, ", rolled" when turned by the mirror plane's roll,
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)
   // "override"; "feet" (they reach ahead of the shins); "shanks" where the feet are not

@@ -1,6 +1,7 @@
 #include "algo/segmentation.h"
 
 #include "core/error.h"
+#include "core/line_fit.h"
 
 #include <tbb/parallel_for.h>
 
@@ -203,31 +204,26 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
 // armpit, about half an upper arm.
 constexpr float kUpperArmWindow = 0.08f;
 
-// Degrees from vertical of the line fitted (least squares, centre against height) to the
-// centres of arm component c's sections on the planes from kUpperArmWindow below its
-// armpit (or from its birth, for an arm held out so far that it spans fewer planes) up to
-// it. Planes where a hole took the arm's section are skipped; nullopt where fewer than
-// half the planes, or fewer than two, have one.
+// Degrees from vertical of the least-squares line of centre against height (the slope
+// from point_spread's scatter) through the centres of arm component c's sections on the
+// planes from kUpperArmWindow below its armpit (or from its birth, for an arm held out so
+// far that it spans fewer planes) up to it. Planes where a hole took the arm's section
+// are skipped; nullopt where fewer than half the planes, or fewer than two, have one.
 std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
   const SweepComponent& arm = run.sweep.components[c];
   const auto window = static_cast<uint32_t>(std::ceil(kUpperArmWindow * static_cast<float>(run.spacing.count)));
   const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
-  std::vector<std::pair<float, Vec2>> centres;  // (height, centre)
+  std::vector<Vec3> centres;
   for (uint32_t k = bottom; k <= top; ++k) {
     Vec2 sum = Vec2::Zero();
     float area = 0;
     run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) { sum += r.area * r.centroid, area += r.area; });
-    if (area > 0) centres.emplace_back(run.planes[k].value, sum / area);
+    if (area > 0) centres.emplace_back(sum.x() / area, sum.y() / area, run.planes[k].value);
   }
   if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
-  float z_mean = 0;
-  Vec2 c_mean = Vec2::Zero();
-  for (const auto& [z, centre] : centres) z_mean += z, c_mean += centre;
-  z_mean /= static_cast<float>(centres.size()), c_mean /= static_cast<float>(centres.size());
-  float zz = 0;
-  Vec2 zc = Vec2::Zero();
-  for (const auto& [z, centre] : centres) zz += (z - z_mean) * (z - z_mean), zc += (z - z_mean) * (centre - c_mean);
-  return std::atan((zc / zz).norm()) * 180.0f / std::numbers::pi_v<float>;
+  const Eigen::Matrix3d scatter = point_spread<double>(centres).scatter;
+  const double across = std::hypot(scatter(0, 2), scatter(1, 2)) / scatter(2, 2);  // per unit height
+  return static_cast<float>(std::atan(across) * 180.0 / std::numbers::pi);
 }
 
 // Two arms' slants (upper_arm_degrees) this close are one symmetric pose's: their mean
@@ -442,9 +438,11 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   // the shoulder boundary from the lateral sweep otherwise. Two arms within
   // kMirroredArmsDegrees of each other are held alike (a symmetric pose): their mean slant
   // decides for both, so that noise near the gate does not cut them two ways.
+  const bool sliced[2] = {reading.crotch_ok() && reading.arm[kLeft] != kNone,
+                          reading.crotch_ok() && reading.arm[kRight] != kNone};
   std::optional<float> slant[2];
   for (int side : {kLeft, kRight})
-    if (reading.crotch_ok() && reading.arm[side] != kNone) {
+    if (sliced[side]) {
       slant[side] = upper_arm_degrees(run, reading.arm[side]);
       if (slant[side]) seg.arm_degrees[side] = *slant[side];
     }
@@ -453,8 +451,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   if (mirrored) slant[kLeft] = slant[kRight] = 0.5f * (*slant[kLeft] + *slant[kRight]);
   bool refused[2] = {false, false};
   for (int side : {kLeft, kRight}) {
-    const bool sliced = reading.crotch_ok() && reading.arm[side] != kNone;
-    if (sliced) {
+    if (sliced[side]) {
       seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
       seg.arm_method[side] = ArmMethod::Vertical;
       if (!slant[side] || *slant[side] <= opt.raised_arm_degrees) continue;
@@ -463,16 +460,16 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     // A raised arm's shoulder lies medial of its armpit crease; a lateral boundary out
     // beyond it ended early (at a hole, a cuff): refused, as if there were none (the cut
     // stays, unless its twin lends its boundary below).
-    if (sliced && (!boundary || std::abs(boundary->x) > arm_inner_x(run, reading.arm[side]))) {
+    if (sliced[side] && (!boundary || std::abs(boundary->x) > arm_inner_x(run, reading.arm[side]))) {
       refused[side] = true;
       continue;
     }
     if (!boundary)
       throw NotHumanoidError("segmentation", std::string("no ") + (side == kLeft ? "left" : "right") +
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
-    seg.arm_method[side] = sliced ? ArmMethod::Raised : ArmMethod::Lateral;
+    seg.arm_method[side] = sliced[side] ? ArmMethod::Raised : ArmMethod::Lateral;
     seg.shoulder_boundary_x[side] = boundary->x;
-    if (!sliced) seg.armpit_z[side] = boundary->underside;
+    if (!sliced[side]) seg.armpit_z[side] = boundary->underside;
   }
   // A raised arm whose own boundary was refused takes its mirrored twin's, reflected in
   // the mirror plane (x = 0), where that lies medial of its own armpit crease.
