@@ -274,6 +274,30 @@ void absorb_swallowed(const std::vector<PlaneSection>& planes, size_t k, Sweep& 
   }
 }
 
+// SweepOptions::splits on plane k: of the regions that each go on from one component
+// (`continued`), all but the largest of each component (the largest of all its regions on
+// the plane, merging ones included) start components of their own.
+void split_off(const PlaneSection& plane, uint32_t k, float spacing, const std::vector<uint32_t>& continued,
+               Sweep& sweep) {
+  std::vector<uint32_t>& at = sweep.region_component[k];
+  for (uint32_t j : continued) {
+    const uint32_t comp = at[j];
+    bool largest = true;
+    for (size_t i = 0; i < at.size() && largest; ++i)
+      if (i != j && at[i] == comp)
+        largest = plane.regions[i].area < plane.regions[j].area || (plane.regions[i].area == plane.regions[j].area && i > j);
+    if (largest) continue;
+    SweepComponent born;
+    born.birth_plane = k;
+    born.birth_centroid = plane.regions[j].centroid;
+    born.split_from = comp;
+    born.volume = static_cast<double>(plane.regions[j].area) * spacing;
+    sweep.components[comp].volume -= born.volume;
+    at[j] = static_cast<uint32_t>(sweep.components.size());
+    sweep.components.push_back(born);
+  }
+}
+
 }  // namespace
 
 uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
@@ -281,7 +305,7 @@ uint32_t Sweep::owner(uint32_t c, uint32_t plane) const {
   return c;
 }
 
-Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes) {
+Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, const SweepOptions& options) {
   Sweep sweep;
   sweep.region_component.resize(planes.size());
   for (size_t k = 0; k < planes.size(); ++k) {
@@ -302,13 +326,14 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, u
         }
       }
     }
+    std::vector<uint32_t> continued;  // regions of plane k that go on from exactly one component
     for (size_t j = 0; j < plane.regions.size(); ++j) {
       const Region& region = plane.regions[j];
       if (!region.kept) continue;
       std::vector<uint32_t> linked;
       for (uint32_t c : below_links[j]) linked.push_back(sweep.owner(c, static_cast<uint32_t>(k)));
       // Planes further down, for components that do not go on through plane k-1.
-      for (size_t d = 2; d <= std::min<size_t>(k, bridged_planes + 1); ++d) {
+      for (size_t d = 2; d <= std::min<size_t>(k, options.bridged_planes + 1); ++d) {
         const PlaneSection& lower = planes[k - d];
         for (size_t i = 0; i < lower.regions.size(); ++i) {
           const uint32_t c = sweep.region_component[k - d][i];
@@ -338,8 +363,13 @@ Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, u
       }
       sweep.region_component[k][j] = comp;
       sweep.components[comp].volume += static_cast<double>(region.area) * spacing;
-      sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, region.area);
+      if (linked.size() == 1) continued.push_back(static_cast<uint32_t>(j));
     }
+    if (options.splits) split_off(plane, static_cast<uint32_t>(k), spacing, continued, sweep);
+    // After the splits: a split-off section's area is its own component's.
+    for (size_t j = 0; j < plane.regions.size(); ++j)
+      if (const uint32_t comp = sweep.region_component[k][j]; comp != UINT32_MAX)
+        sweep.components[comp].max_area = std::max(sweep.components[comp].max_area, plane.regions[j].area);
     if (k > 0) absorb_swallowed(planes, k, sweep);
   }
   return sweep;

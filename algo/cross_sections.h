@@ -101,6 +101,9 @@ struct SweepComponent {
   uint32_t merged_into = UINT32_MAX;  // the (older) component it joined
   double volume = 0;                  // sum of its regions' areas times the spacing
   float max_area = 0;                 // largest region area while alive
+  // The component whose section it split off at birth (SweepOptions::splits); UINT32_MAX
+  // for one born where no earlier section was.
+  uint32_t split_from = UINT32_MAX;
 };
 
 struct Sweep {
@@ -112,15 +115,25 @@ struct Sweep {
   uint32_t owner(uint32_t c, uint32_t plane) const;
 };
 
+struct SweepOptions {
+  // A component that does not go on into a plane (its sections there vanished in a hole
+  // too wide for the gap closing, or are crumbs where the plane runs along the rims of
+  // shells, off the section above) may continue in a region of a later plane, up to this
+  // many planes on, that overlaps one of its earlier sections. Default 0: no bridging.
+  uint32_t bridged_planes = 0;
+  // Where a component's section goes on into several regions of the next plane, the
+  // largest continues it and each other one starts a component of its own (split_from
+  // set): a limb that touches the body below (a hand resting on a thigh, an elbow on the
+  // waist) becomes its own component above the contact. Default off: one component per
+  // connected piece of the swept volume below each plane, which is what the join tree
+  // needs; holes that tear a section into arcs make short-lived splits.
+  bool splits = false;
+};
+
 // Tracks kept regions from the first plane to the last. Regions of consecutive planes are
 // linked when they overlap. A region linked to no earlier region starts a component; one
 // linked to several merges them into the one with the largest volume so far.
-// `bridged_planes`: a component that does not go on into a plane (its sections there
-// vanished in a hole too wide for the gap closing, or are crumbs where the plane runs
-// along the rims of shells, off the section above) may continue in a region of a later
-// plane, up to this many planes on, that overlaps one of its earlier sections (default 0:
-// no bridging).
-Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, uint32_t bridged_planes = 0);
+Sweep sweep_components(const std::vector<PlaneSection>& planes, float spacing, const SweepOptions& options = {});
 
 // True when point q is inside the closed polygon (even-odd rule).
 bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& q);

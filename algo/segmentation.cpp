@@ -84,7 +84,7 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
   // A section lost to a hole is bridged across planes as far as the widest hole the gap
   // closing accepts within a plane (an armpit hole can empty 7 % of stature of planes).
   const auto bridged = static_cast<uint32_t>(opt.max_hole * scale / run.spacing.step);
-  run.sweep = sweep_components(run.planes, run.spacing.step, bridged);
+  run.sweep = sweep_components(run.planes, run.spacing.step, {.bridged_planes = bridged});
   return run;
 }
 

@@ -441,18 +441,47 @@ TEST(Sweep, BridgesPastAPlaneThatLeavesOnlyCrumbs) {
   // a corner, then the section again, inside the first but off the crumb.
   std::vector<PlaneSection> planes{squares_plane({{0, 1}}), squares_plane({{0, 1}}), squares_plane({{0.9f, 0.95f}}),
                                    squares_plane({{0.2f, 0.8f}})};
-  const Sweep bridged = sweep_components(planes, 0.1f, 1);
+  const Sweep bridged = sweep_components(planes, 0.1f, {.bridged_planes = 1});
   EXPECT_EQ(bridged.components.size(), 1u);
   EXPECT_EQ(bridged.region_component[3][0], 0u);
   // Without bridging the section after the crumb starts a component of its own.
-  EXPECT_EQ(sweep_components(planes, 0.1f, 0).components.size(), 2u);
+  EXPECT_EQ(sweep_components(planes, 0.1f, {.bridged_planes = 0}).components.size(), 2u);
   // A component that goes on into plane 3 (the crumb grows into the second square) is not
   // linked from further down: the first square there is born on plane 3.
   planes[3] = squares_plane({{0.2f, 0.6f}, {0.85f, 0.99f}});
-  const Sweep split = sweep_components(planes, 0.1f, 1);
+  const Sweep split = sweep_components(planes, 0.1f, {.bridged_planes = 1});
   ASSERT_EQ(split.components.size(), 2u);
   EXPECT_EQ(split.components[1].birth_plane, 3u);
   EXPECT_EQ(split.region_component[3], (std::vector<uint32_t>{1, 0}));
+}
+
+TEST(Sweep, SplitsStartComponentsOfTheirOwnWhereAsked) {
+  // One section that goes on into two (an arm parting from the thigh its hand rests on),
+  // which stay apart for a plane and join again above (the arm reaching the trunk).
+  const std::vector<PlaneSection> planes{squares_plane({{0, 1}}), squares_plane({{0, 0.6f}, {0.7f, 0.9f}}),
+                                         squares_plane({{0, 0.6f}, {0.7f, 0.9f}}), squares_plane({{0, 1}})};
+  const Sweep joined = sweep_components(planes, 0.1f);
+  ASSERT_EQ(joined.components.size(), 1u);
+  EXPECT_EQ(joined.region_component[1], (std::vector<uint32_t>{0, 0}));
+  EXPECT_NEAR(joined.components[0].volume, 0.1 * (1 + 2 * (0.36 + 0.04) + 1), 1e-6);
+
+  const Sweep split = sweep_components(planes, 0.1f, {.splits = true});
+  ASSERT_EQ(split.components.size(), 2u);
+  const SweepComponent& arm = split.components[1];
+  EXPECT_EQ(arm.split_from, 0u);
+  EXPECT_EQ(split.components[0].split_from, UINT32_MAX);
+  EXPECT_EQ(arm.birth_plane, 1u);
+  EXPECT_NEAR(arm.birth_centroid.x(), 0.8f, 1e-6);
+  // The larger section goes on as the component; the smaller continues its own.
+  EXPECT_EQ(split.region_component[1], (std::vector<uint32_t>{0, 1}));
+  EXPECT_EQ(split.region_component[2], (std::vector<uint32_t>{0, 1}));
+  EXPECT_EQ(arm.merge_plane, 3u);
+  EXPECT_EQ(arm.merged_into, 0u);
+  EXPECT_NEAR(arm.max_area, 0.04f, 1e-6);
+  EXPECT_NEAR(split.components[0].max_area, 1.0f, 1e-6);
+  // Volumes: the arm's two sections are its own, and the whole comes back with the merge.
+  EXPECT_NEAR(arm.volume, 0.1 * 2 * 0.04, 1e-7);
+  EXPECT_NEAR(split.components[0].volume, joined.components[0].volume, 1e-6);
 }
 
 }  // namespace
