@@ -27,6 +27,7 @@ struct GenArgs {
   bool random_frame = false;
   bool cartoon = false;
   float traits = 0.3f;
+  std::string touch = "none";
   bool quiet = false;
 };
 
@@ -38,6 +39,7 @@ ArchiveOptions archive_options(const GenArgs& a) {
   if (a.pose != "mixed") o.body.pose = parse_pose(a.pose);  // validated by CLI11
   o.body.cartoon = a.cartoon;
   o.body.trait_probability = a.traits;
+  o.body.touch = *parse_touch(a.touch);  // validated by CLI11
   o.gen.target_triangles = a.tris;
   o.gen.artefacts = parse_artefacts(a.artefacts);
   o.artefact_probability = a.artefact_probability;
@@ -98,6 +100,10 @@ void add_gen_command(CLI::App& app) {
   cmd->add_option("--traits", args->traits,
                   "probability of each optional trait (asymmetry, fingers, belly, breasts, bent elbows/knees, legs together)")
       ->check(CLI::Range(0.0f, 1.0f))
+      ->capture_default_str();
+  cmd->add_option("--touch", args->touch,
+                  "where the arms of the down-pose bodies touch the body: none, hands_on_thighs, elbows_on_waist")
+      ->check(CLI::IsMember({"none", "hands_on_thighs", "elbows_on_waist"}))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->callback([args] { run_gen(*args); });

@@ -299,6 +299,7 @@ uint8_t BodyField::dominant_part_reference(const Vec3& p) const {
   float best = kInf;
   uint8_t part = kNoPart;
   for (size_t i = 0; i < compiled_.size(); ++i) {
+    if (!shape_.primitives[i].names_part) continue;
     float d = compiled_[i].distance(p);
     if (d < best) {
       best = d;
@@ -325,7 +326,8 @@ std::vector<uint8_t> BodyField::dominant_parts(std::span<const Vec3> points) con
     box.extend(lo + cell * idx);
     box.extend(lo + cell * (idx + Vec3::Ones()));
     for (size_t i = 0; i < shape_.primitives.size(); ++i) {
-      if (shape_.primitives[i].sublevel_box(level).overlaps(box)) lists[c].push_back(uint16_t(i));
+      if (shape_.primitives[i].names_part && shape_.primitives[i].sublevel_box(level).overlaps(box))
+        lists[c].push_back(uint16_t(i));
     }
   });
   std::vector<uint8_t> parts(points.size(), kNoPart);

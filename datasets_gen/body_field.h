@@ -39,6 +39,10 @@ struct Primitive {
   enum class Kind : uint8_t { Capsule, Ellipsoid, Box };
   Kind kind = Kind::Capsule;
   Part part = Part::Torso;  // the body part this flesh belongs to (vertex labels)
+  // False for a pad that joins two parts where they touch (BodyParams::touch):
+  // it shapes the surface but names no part, so its surface takes the part of the
+  // nearest other flesh.
+  bool names_part = true;
   uint8_t group = 0;        // blend group (BodyShape::group_k)
   // Capsule: a, b, ra, rb. Ellipsoid: a = centre, axes (columns, orthonormal), radii.
   // Box: a = centre, axes, radii = half extents (>= 0), ra = rounding.
@@ -86,7 +90,8 @@ class BodyField : public ScalarField {
   // Distance of primitive i (in shape().primitives order) at p.
   float primitive_distance(size_t i, const Vec3& p) const;
 
-  // Part of each point = part of the primitive with the smallest distance there (the
+  // Part of each point = part of the primitive naming a part (Primitive::names_part) with
+  // the smallest distance there (the
   // flesh the point lies on; see SyntheticBody::vertex_part). Parallel, culled.
   std::vector<uint8_t> dominant_parts(std::span<const Vec3> points) const;
   // Same for one point, every primitive: the reference for tests.

@@ -368,7 +368,24 @@ class Builder {
       m.fingertips[i] = arms[i].fingertip;
       const float side = i == 0 ? 1.0f : -1.0f;
       m.armpits[i] = arms[i].root + Vec3(-side * 0.015f * H, -0.065f * H, 0);
+      if (P.touch != Touch::None) add(touch_pad(arms[i], legs[i], i == 0 ? kHandL : kHandR));
     }
+  }
+
+  // BodyParams::touch: from the middle of the hand to the thigh's axis at its height, or
+  // from the elbow to the trunk's axis.
+  Primitive touch_pad(const LimbChain& arm, const LimbChain& leg, uint8_t hand_group) const {
+    const float r = 0.015f * H;
+    Primitive pad;
+    if (P.touch == Touch::HandsOnThighs) {
+      const Vec3 hand = 0.5f * (arm.end + arm.tip);
+      const float t = std::clamp((hand.y() - leg.root.y()) / (leg.mid.y() - leg.root.y()), 0.0f, 1.0f);
+      pad = Primitive::capsule(Part::Torso, hand_group, hand, leg.root + t * (leg.mid - leg.root), r, r);
+    } else {
+      pad = Primitive::capsule(Part::Torso, kCore, arm.mid, Vec3(0, arm.mid.y(), arm.mid.z()), r, r);
+    }
+    pad.names_part = false;
+    return pad;
   }
 
   void place_on_floor(BodyModel& m) {

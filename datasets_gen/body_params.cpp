@@ -31,6 +31,21 @@ std::optional<Pose> parse_pose(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view touch_name(Touch t) {
+  switch (t) {
+    case Touch::None: return "none";
+    case Touch::HandsOnThighs: return "hands_on_thighs";
+    case Touch::ElbowsOnWaist: return "elbows_on_waist";
+  }
+  return "?";
+}
+
+std::optional<Touch> parse_touch(std::string_view text) {
+  for (Touch t : {Touch::None, Touch::HandsOnThighs, Touch::ElbowsOnWaist})
+    if (text == touch_name(t)) return t;
+  return std::nullopt;
+}
+
 std::string_view limb_name(Limb l) {
   switch (l) {
     case Limb::None: return "none";
@@ -86,12 +101,17 @@ void validate(const BodyParams& p) {
       throw InputError("body parameters", std::string(r.name) + " = " + std::to_string(v) + " is outside [" +
                                               std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]");
   }
+  if (p.touch != Touch::None && p.pose != Pose::Down)
+    throw InputError("body parameters", "touch " + std::string(touch_name(p.touch)) + " needs pose down, not " +
+                                            std::string(pose_name(p.pose)),
+                     "set pose down or touch none");
 }
 
 nlohmann::json to_json(const BodyParams& p) {
   nlohmann::json j;
   for (const Range& r : kRanges) j[r.name] = p.*r.field;
   j["fingers"] = p.fingers;
+  j["touch"] = touch_name(p.touch);
   j["pose"] = pose_name(p.pose);
   j["asymmetric_limb"] = limb_name(p.asymmetric_limb);
   return j;
@@ -188,7 +208,10 @@ BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options) {
   const Pose pose = options.pose ? *options.pose : std::array<Pose, 3>{Pose::T, Pose::A, Pose::Down}[r.below(3)];
   for (int attempt = 0; attempt < 64; ++attempt) {
     BodyParams p = draw(r, options, pose);
-    if (acceptable(p, options.mesh_cell)) return p;
+    if (acceptable(p, options.mesh_cell)) {
+      if (pose == Pose::Down) p.touch = options.touch;
+      return p;
+    }
   }
   // Not reached in practice (tests draw thousands); a default adult always builds.
   BodyParams p;

@@ -21,6 +21,15 @@ enum class Pose : uint8_t { T, A, Down };
 std::string_view pose_name(Pose p);                      // "t", "a", "down"
 std::optional<Pose> parse_pose(std::string_view text);   // "t"/"T", "a"/"A", "down"
 
+// Where the arms of a Down pose touch the body below the armpits, as scans of a relaxed
+// stance often show: nowhere, the hands resting on the thighs, or the elbows on the waist.
+// The contact is a pad of flesh (a capsule 0.015 of the stature in radius) from the middle
+// of the hand, or from the elbow, into the thigh or the trunk; it names no part
+// (Primitive::names_part).
+enum class Touch : uint8_t { None, HandsOnThighs, ElbowsOnWaist };
+std::string_view touch_name(Touch t);                     // "none", "hands_on_thighs", "elbows_on_waist"
+std::optional<Touch> parse_touch(std::string_view text);  // those names
+
 // The limb an asymmetry applies to.
 enum class Limb : uint8_t { None, LeftArm, RightArm, LeftLeg, RightLeg };
 std::string_view limb_name(Limb l);  // "none", "left_arm", ...
@@ -55,6 +64,7 @@ struct BodyParams {
                             // frontal plane, for A and Down (T is always 90). Raised as far as
                             // needed for the arm to clear torso and legs by min_gap below the
                             // armpit; BodyModel::arm_angle is the angle used.
+  Touch touch = Touch::None;  // Down only; never drawn (RandomBodyOptions::touch sets it).
   float elbow_bend = 0.0f;  // degrees, forearm bent forward; 0 .. 30 is "mild".
   float knee_bend = 0.0f;   // degrees between thigh and shin direction, knee forward; 0 .. 20.
   float leg_spread = 4.0f;  // degrees of each leg from vertical, outward. 0 = legs nearly
@@ -75,7 +85,8 @@ struct BodyParams {
 };
 
 // Throws InputError naming the first field out of its range (ranges as documented above,
-// a little wider) or proportions that leave no torso.
+// a little wider), a touch with a pose other than Down, or proportions that leave no
+// torso.
 void validate(const BodyParams& p);
 
 // Every field, by name (pose and limb as their names).
@@ -93,6 +104,9 @@ struct RandomBodyOptions {
   // The marching-cubes cell the body will be meshed with (see build_body_model), so the
   // acceptance checks below see the body as it will be built. 0: exact shape.
   float mesh_cell = 0.0f;
+  // Given to every Down body (BodyParams::touch), after the draw: the same seed gives the
+  // same body, touching or not.
+  Touch touch = Touch::None;
 };
 
 // A body drawn from `seed`: a child (1 in 5), an adult, or a cartoon (if allowed); the same

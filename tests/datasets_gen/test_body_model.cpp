@@ -84,8 +84,21 @@ TEST(BodyParams, ValidationNamesTheField) {
   EXPECT_THROW(build_body_model(p), InputError);
   EXPECT_EQ(parse_pose("Down"), Pose::Down);
   EXPECT_EQ(parse_pose("x"), std::nullopt);
+  p = {};
+  p.touch = Touch::HandsOnThighs;  // the default pose is A
+  try {
+    validate(p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("touch hands_on_thighs needs pose down"), std::string::npos) << e.what();
+  }
+  p.pose = Pose::Down;
+  EXPECT_NO_THROW(validate(p));
+  for (Touch t : {Touch::None, Touch::HandsOnThighs, Touch::ElbowsOnWaist}) EXPECT_EQ(parse_touch(touch_name(t)), t);
+  EXPECT_EQ(parse_touch("knees"), std::nullopt);
   nlohmann::json j = to_json(BodyParams{});
   EXPECT_EQ(j["pose"], "a");
+  EXPECT_EQ(j["touch"], "none");
   EXPECT_EQ(j["stature"], 1.75f);
   EXPECT_TRUE(j.contains("asymmetric_limb") && j.contains("fingers") && j.contains("min_gap"));
 }

@@ -127,6 +127,48 @@ TEST(SyntheticBody, HorizontalSlicesSeeLegsArmsAndHandsApart) {
     }
 }
 
+// BodyParams::touch: a hand resting on its thigh makes arm and leg flesh meet on the
+// surface, which never happens with the arms free; elbows on the waist join the arm's
+// section at the elbow to the trunk's. The pad itself names no part. RandomBodyOptions::touch
+// changes only that: the same seed draws the same body.
+TEST(SyntheticBody, TouchingArmsMeetTheirThighsOrTheWaist) {
+  for (uint64_t seed : {50, 51, 52}) {
+    RandomBodyOptions o;
+    o.pose = Pose::Down;
+    const BodyParams free = random_body_params(seed, o);
+    o.touch = Touch::HandsOnThighs;
+    BodyParams hands = random_body_params(seed, o);
+    EXPECT_EQ(hands.touch, Touch::HandsOnThighs);
+    hands.touch = Touch::None;
+    EXPECT_EQ(to_json(hands), to_json(free));
+    GenOptions g;
+    g.target_triangles = 30000;
+    // Edges between a side's arm and its leg.
+    const auto arm_leg_edges = [](const SyntheticBody& b) {
+      size_t edges = 0;
+      for (const Tri& t : b.mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+          const uint8_t p = b.vertex_part[t[i]], q = b.vertex_part[t[(i + 1) % 3]];
+          edges += (p == uint8_t(Part::LeftArm) && q == uint8_t(Part::LeftLeg)) ||
+                   (p == uint8_t(Part::RightArm) && q == uint8_t(Part::RightLeg));
+        }
+      return edges;
+    };
+    const SyntheticBody apart = generate_body(free, g);
+    EXPECT_EQ(arm_leg_edges(apart), 0u) << "seed " << seed;
+    hands.touch = Touch::HandsOnThighs;
+    const SyntheticBody resting = generate_body(hands, g);
+    EXPECT_GT(arm_leg_edges(resting), 10u) << "seed " << seed;
+    for (uint8_t p : resting.vertex_part) EXPECT_LT(p, kPartCount);
+    BodyParams elbows = free;
+    elbows.touch = Touch::ElbowsOnWaist;
+    const SyntheticBody leaning = generate_body(elbows, g);
+    const float elbow = apart.joints[Joint::LeftElbow].y();
+    EXPECT_EQ(test::slice_loops(apart.mesh, Vec3::UnitY(), elbow), 3u) << "seed " << seed;
+    EXPECT_EQ(test::slice_loops(leaning.mesh, Vec3::UnitY(), elbow), 1u) << "seed " << seed;
+  }
+}
+
 // Each part's vertices form one connected region of the surface.
 TEST(SyntheticBody, VertexPartsAreConnectedRegions) {
   for (uint64_t seed : {60, 61, 62}) {
