@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <utility>
 
 namespace bodyskel {
 
@@ -27,7 +29,9 @@ int side_of(float x) { return x > 0 ? kRight : kLeft; }
 
 struct SweepRun {
   LevelSpacing spacing;
+  float stature = 0;  // the scale the thresholds are fractions of
   std::vector<PlaneSection> planes;
+  SweepOptions sweep_options;
   Sweep sweep;
   uint32_t plane_of(float value) const {
     float k = std::round((value - spacing.first) / spacing.step);
@@ -54,11 +58,31 @@ struct SweepRun {
     for_family(k, family, [&](const Region& r) { area += r.area; });
     return area;
   }
+  // The regions of `family` on plane k as one round section: their area-weighted centroid
+  // and the radius of their total area.
+  struct RoundSection {
+    Vec2 centre = Vec2::Zero();
+    float radius = 0;
+  };
+  RoundSection family_section(uint32_t k, uint32_t family) const {
+    RoundSection out;
+    float area = 0;
+    for_family(k, family, [&](const Region& r) { out.centre += r.area * r.centroid, area += r.area; });
+    if (area > 0) out.centre /= area;
+    out.radius = std::sqrt(area / std::numbers::pi_v<float>);
+    return out;
+  }
   // Whether a region of `family` on plane k was closed across a gap (a hole there).
   bool family_torn(uint32_t k, uint32_t family) const {
     bool torn = false;
     for_family(k, family, [&](const Region& r) { torn = torn || planes[k].loops[r.loops[0]].gap_closed; });
     return torn;
+  }
+  // The component c ends up in on the last plane, through the ones it split off from.
+  uint32_t last_owner(uint32_t c) const {
+    c = sweep.owner(c, spacing.count - 1);
+    while (sweep.components[c].split_from != kNone) c = sweep.owner(sweep.components[c].split_from, spacing.count - 1);
+    return c;
   }
   // First plane at which a and b belong to one component; kNone if never.
   uint32_t join_plane(uint32_t a, uint32_t b) const {
@@ -76,6 +100,7 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
     lo = std::min(lo, s), hi = std::max(hi, s);
   }
   SweepRun run;
+  run.stature = scale;
   run.spacing.step = (hi - lo) / static_cast<float>(count);
   run.spacing.first = lo + 0.5f * run.spacing.step;
   run.spacing.count = count;
@@ -83,8 +108,8 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
   run.planes = build_cross_sections(sets, PlaneBasis::for_direction(dir), scale, opt);
   // A section lost to a hole is bridged across planes as far as the widest hole the gap
   // closing accepts within a plane (an armpit hole can empty 7 % of stature of planes).
-  const auto bridged = static_cast<uint32_t>(opt.max_hole * scale / run.spacing.step);
-  run.sweep = sweep_components(run.planes, run.spacing.step, {.bridged_planes = bridged});
+  run.sweep_options.bridged_planes = static_cast<uint32_t>(opt.max_hole * scale / run.spacing.step);
+  run.sweep = sweep_components(run.planes, run.spacing.step, run.sweep_options);
   return run;
 }
 
@@ -94,6 +119,9 @@ struct VerticalReading {
   uint32_t crotch_plane = kNone;
   uint32_t legs_join_plane = kNone;  // where the sweep joined the legs (<= crotch_plane)
   uint32_t arm[2] = {kNone, kNone};
+  // For an arm that split off a leg or the trunk above a contact (SweepOptions::splits):
+  // the piece of it below the contact (hand, forearm), which merged into that part there.
+  uint32_t hand[2] = {kNone, kNone};
   // Why the legs were not found (empty when they were), and whether a garment hiding the
   // crotch could explain it: one section at the floor, or legs merging far too low.
   std::string problem;
@@ -136,6 +164,43 @@ uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_
          (run.family_torn(lo - 1, run.sweep.owner(a, lo - 1)) || run.family_torn(lo - 1, run.sweep.owner(b, lo - 1))))
     --lo;
   return (lo + hi + 1) / 2;
+}
+
+// How far below the plane where an arm split off (fraction of stature) its piece below the
+// contact may have merged into the part it touches (a hand pressed flat along a thigh
+// touches it over about its length, 0.1), and how far across from the arm's first section
+// that piece's last section may lie (about a hand's width from a wrist held off the thigh).
+constexpr float kContactReach = 0.15f;
+constexpr float kContactOffset = 0.06f;
+// An arm found only where sections split (SweepOptions::splits) reaches at least this far
+// (fraction of stature) from its armpit down to its lowest section, the piece below the
+// contact included: a hanging arm measures about 0.38 from axilla to fingertips (Winter),
+// a child's or a cartoon's about 0.3. Shorter ones are sections of a torn chest or of a
+// clothing shell on a T-pose, which the lateral sweep reads.
+constexpr float kMinHangingArmSpan = 0.25f;
+
+// The component that merged into the part arm component `arm` split off from, within
+// kContactReach below the split, whose last section lies nearest under the arm's first
+// (within kContactOffset); kNone for an arm born free or without such a piece.
+uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
+  const auto& comps = run.sweep.components;
+  const SweepComponent& a = comps[arm];
+  if (a.split_from == kNone) return kNone;
+  const auto reach = static_cast<uint32_t>(std::ceil(kContactReach * run.stature / run.spacing.step));
+  const uint32_t touched = run.sweep.owner(a.split_from, a.birth_plane);
+  uint32_t best = kNone;
+  float best_offset = kContactOffset * run.stature;
+  for (uint32_t c = 0; c < comps.size(); ++c) {
+    const SweepComponent& p = comps[c];
+    if (c == arm || p.merge_plane == kNone || p.merge_plane > a.birth_plane || p.merge_plane + reach < a.birth_plane ||
+        p.merge_plane == p.birth_plane || run.sweep.owner(c, a.birth_plane) != touched)
+      continue;
+    run.for_family(p.merge_plane - 1, c, [&](const Region& r) {
+      const float offset = (r.centroid - a.birth_centroid).norm();
+      if (offset < best_offset) best_offset = offset, best = c;
+    });
+  }
+  return best;
 }
 
 VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
@@ -197,6 +262,8 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     uint32_t& best = r.arm[side_of(comp.birth_centroid.x())];
     if (best == kNone || comp.merge_plane > comps[best].merge_plane) best = c;
   }
+  for (int side : {kLeft, kRight})
+    if (r.arm[side] != kNone) r.hand[side] = piece_below_contact(run, r.arm[side]);
   return r;
 }
 
@@ -382,6 +449,88 @@ uint32_t foot_tip(const Mesh& mesh, const std::vector<uint8_t>& part, Part leg, 
   return best;
 }
 
+// Whether a and b (of two sweeps of the same planes) are one piece of the body.
+bool same_piece(const SweepComponent& a, const SweepComponent& b) {
+  return a.birth_plane == b.birth_plane && a.merge_plane == b.merge_plane && a.birth_centroid == b.birth_centroid;
+}
+
+// An arm that touches the body below its armpit (a hand resting on a thigh, an elbow on the
+// waist) is, above the contact, a section that the sweep keeps in the touched part's
+// component, so the slices see no arm (hand on a thigh) or only its piece below the contact
+// (elbow on the waist: the armpit read at the elbow). The planes are swept again with
+// splits (SweepOptions::splits), and that reading is returned, with run.sweep left as its
+// own, where on at least one side it finds a new arm and on neither side it contradicts
+// the first: per side, the same arm or none in both, or a new arm that hangs
+// (kMinHangingArmSpan) and takes in the first's arm, if any. Otherwise nullopt, and
+// run.sweep as it was.
+std::optional<VerticalReading> read_touching_arms(SweepRun& run, const VerticalReading& plain,
+                                                  const SegmentationOptions& opt) {
+  SweepOptions with_splits = run.sweep_options;
+  with_splits.splits = true;
+  Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, with_splits));
+  const VerticalReading split = read_vertical(run, opt);
+  const auto& comps = run.sweep.components;
+  const auto min_span = static_cast<uint32_t>(std::ceil(kMinHangingArmSpan * run.stature / run.spacing.step));
+  bool explains = split.crotch_ok(), more = false;
+  for (int side : {kLeft, kRight}) {
+    const uint32_t was = plain.arm[side], arm = split.arm[side], piece = split.hand[side];
+    if (was == kNone && arm == kNone) continue;
+    if (was != kNone && arm != kNone && same_piece(first.components[was], comps[arm])) continue;
+    // The split arm must take in the first's: as its piece below the contact (an elbow on
+    // the waist), or as its part above a hole that the first sweep could not bridge (the
+    // arm's sections there were the touched part's component).
+    const auto takes_in = [&](const SweepComponent& w) {
+      return (piece != kNone && same_piece(w, comps[piece])) ||
+             (w.merge_plane == comps[arm].merge_plane && w.birth_plane > comps[arm].birth_plane);
+    };
+    const bool touching = arm != kNone &&
+                          comps[arm].merge_plane - comps[piece != kNone ? piece : arm].birth_plane >= min_span &&
+                          (was == kNone || takes_in(first.components[was]));
+    explains = explains && touching;
+    more = more || touching;
+  }
+  if (explains && more) return split;
+  run.sweep = std::move(first);
+  return std::nullopt;
+}
+
+// The planes over which an arm's piece below a contact and the part it touches share one
+// region (read_touching_arms), which the regions give whole to the touched part. There each
+// vertex goes to the surface it lies nearer to, each taken as a round section of its own
+// area round its centroid, interpolated between the planes just below and just above.
+struct Contact {
+  float z0 = 0, z1 = 0;  // heights of the planes below and above
+  SweepRun::RoundSection arm0, arm1, touched0, touched1;
+  uint8_t arm = kNoPart, leg = kNoPart;  // the arm's part, and its side's leg
+
+  static std::optional<Contact> of(const SweepRun& run, const VerticalReading& reading, int side) {
+    const uint32_t piece = reading.hand[side], a = reading.arm[side];
+    if (piece == kNone) return std::nullopt;
+    const SweepComponent& below = run.sweep.components[piece];
+    const SweepComponent& above = run.sweep.components[a];
+    const uint32_t k0 = below.merge_plane - 1, k1 = above.birth_plane;
+    Contact c;
+    c.z0 = run.spacing.value(k0), c.z1 = run.spacing.value(k1);
+    c.arm0 = run.family_section(k0, piece), c.arm1 = run.family_section(k1, a);
+    c.touched0 = run.family_section(k0, run.sweep.owner(piece, below.merge_plane));
+    c.touched1 = run.family_section(k1, run.sweep.owner(above.split_from, k1));
+    c.arm = static_cast<uint8_t>(arm_part(side));
+    c.leg = static_cast<uint8_t>(leg_part(side));
+    return c;
+  }
+  // Whether p, labelled `label` (the touched part's: that side's leg or the torso) and
+  // between the planes, lies nearer to the arm's surface than to the touched part's.
+  bool takes(const Vec3& p, uint8_t label) const {
+    if ((label != leg && label != static_cast<uint8_t>(Part::Torso)) || !(p.z() > z0 && p.z() < z1)) return false;
+    const float t = (p.z() - z0) / (z1 - z0);
+    const Vec2 q(p.x(), p.y());
+    const auto gap = [&](const SweepRun::RoundSection& a, const SweepRun::RoundSection& b) {
+      return (q - ((1 - t) * a.centre + t * b.centre)).norm() - ((1 - t) * a.radius + t * b.radius);
+    };
+    return gap(arm0, arm1) < gap(touched0, touched1);
+  }
+};
+
 }  // namespace
 
 Segmentation segment_body(const Mesh& mesh, float stature, const LevelSetEngine& engine,
@@ -414,6 +563,12 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     }
   }
   const uint32_t n = run.spacing.count;
+  if (reading.crotch_ok())
+    if (std::optional<VerticalReading> touching = read_touching_arms(run, reading, opt)) {
+      reading = *touching;
+      seg.warnings.push_back("an arm touches the body below its armpit (a hand on a thigh, an elbow on the waist?): "
+                             "it was read from where it parts from the body; check preview.svg");
+    }
   if (reading.crotch_ok()) {
     seg.crotch_z = run.spacing.value(reading.crotch_plane);
   } else if (opt.hip_height) {
@@ -506,7 +661,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   // loose shell) and gets no part.
   const auto& comps = run.sweep.components;
   uint32_t body = kNone;  // the component the legs end up in
-  if (reading.crotch_ok()) body = run.sweep.owner(reading.leg[kLeft], n - 1);
+  if (reading.crotch_ok()) body = run.last_owner(reading.leg[kLeft]);
   std::vector<std::vector<uint8_t>> region_part(n);
   for (uint32_t k = 0; k < n; ++k) {
     const PlaneSection& plane = run.planes[k];
@@ -515,7 +670,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       const uint32_t c = run.sweep.region_component[k][j];
       if (c == kNone) continue;
       const uint32_t owner = run.sweep.owner(c, k);
-      if (body != kNone && run.sweep.owner(c, n - 1) != body &&
+      if (body != kNone && run.last_owner(c) != body &&
           std::abs(comps[owner].birth_centroid.x()) > kUnlinkedOffCentre * stature &&
           std::abs(plane.regions[j].centroid.x()) > kUnlinkedOffCentre * stature &&
           !lateral_arm(plane.regions[j].centroid.x(), plane.value))
@@ -524,9 +679,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       for (int side : {kLeft, kRight}) {
         if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
           p = static_cast<uint8_t>(leg_part(side));
-        if (seg.arm_method[side] != ArmMethod::Lateral && owner == run.sweep.owner(reading.arm[side], k) &&
-            k < comps[reading.arm[side]].merge_plane)
-          p = static_cast<uint8_t>(arm_part(side));
+        if (seg.arm_method[side] == ArmMethod::Lateral) continue;
+        for (uint32_t piece : {reading.arm[side], reading.hand[side]})
+          if (piece != kNone && owner == run.sweep.owner(piece, k) && k < comps[piece].merge_plane)
+            p = static_cast<uint8_t>(arm_part(side));
       }
       if (!reading.crotch_ok() && k < crotch_plane) p = static_cast<uint8_t>(leg_part(side_of(plane.regions[j].centroid.x())));
       region_part[k][j] = p;
@@ -538,12 +694,15 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   const float legs_split_z = reading.crotch_ok() && reading.legs_join_plane < crotch_plane
                                  ? run.spacing.value(reading.legs_join_plane) - 0.5f * run.spacing.step
                                  : std::numeric_limits<float>::infinity();
+  const std::optional<Contact> contact[2] = {Contact::of(run, reading, kLeft), Contact::of(run, reading, kRight)};
   // Legs hidden in one region (proportions or hip height): split at the mirror plane.
-  // Lateral arms: the trunk where the arm is.
+  // Lateral arms: the trunk where the arm is. Contacts: the arm's side of them.
   tbb::parallel_for(uint32_t(0), mesh.vertex_count(), [&](uint32_t v) {
     const Vec3& p = mesh.positions[v];
     uint8_t& label = seg.vertex_part[v];
     if (label == kNoPart) return;
+    for (const std::optional<Contact>& c : contact)
+      if (c && c->takes(p, label)) label = c->arm;
     if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     if (p.z() >= legs_split_z && (label == static_cast<uint8_t>(Part::LeftLeg) || label == static_cast<uint8_t>(Part::RightLeg)))
       label = static_cast<uint8_t>(leg_part(side_of(p.x())));
