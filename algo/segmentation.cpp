@@ -122,6 +122,9 @@ struct VerticalReading {
   // For an arm that split off a leg or the trunk above a contact (SweepOptions::splits):
   // the piece of it below the contact (hand, forearm), which merged into that part there.
   uint32_t hand[2] = {kNone, kNone};
+  // For legs pressed together below the crotch (SweepOptions::splits): the thigh that
+  // parted from the other leg above the contact; the crotch is where it meets it again.
+  uint32_t thigh = kNone;
   // Why the legs were not found (empty when they were), and whether a garment hiding the
   // crotch could explain it: one section at the floor, or legs merging far too low.
   std::string problem;
@@ -203,6 +206,45 @@ uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   return best;
 }
 
+// How far above the plane where the legs join (fraction of stature) a thigh may part from
+// the other leg again (the contact of two knees or thighs is a few percent high), and the
+// least area of its first section against the other leg's there (a thigh parts from a
+// thigh; a hand resting on a thigh has a fifth of its section).
+constexpr float kThighReach = 0.1f;
+constexpr float kMinThighAreaRatio = 0.4f;
+
+// The component that split off (SweepOptions::splits) the legs' joined component within
+// kThighReach above `join` (where leg `a` met the other), on the other side of the mirror
+// plane from the section it left, as large as a thigh, neither section torn (a hole tears
+// one section into arcs, which is no parting), and that lives two planes or more before it
+// merges back into the legs: the thigh that parted above a contact of the knees or thighs.
+// Two planes, not min_persistence: thighs touching halfway up part again just below the
+// crotch. The longest lived; kNone if none.
+uint32_t thigh_above_contact(const SweepRun& run, uint32_t a, uint32_t join) {
+  if (join == kNone) return kNone;
+  const auto& comps = run.sweep.components;
+  const auto reach = static_cast<uint32_t>(std::ceil(kThighReach * run.stature / run.spacing.step));
+  uint32_t best = kNone;
+  for (uint32_t c = 0; c < comps.size(); ++c) {
+    const SweepComponent& t = comps[c];
+    if (t.split_from == kNone || t.birth_plane <= join || t.birth_plane > join + reach || t.merge_plane == kNone ||
+        t.merge_plane - t.birth_plane < 2)
+      continue;
+    const uint32_t legs = run.sweep.owner(a, t.birth_plane);
+    if (run.sweep.owner(t.split_from, t.birth_plane) != legs ||
+        run.sweep.owner(c, t.merge_plane) != run.sweep.owner(a, t.merge_plane) ||
+        run.family_torn(t.birth_plane, legs) || run.family_torn(t.birth_plane, c))
+      continue;
+    const SweepRun::RoundSection other = run.family_section(t.birth_plane, legs);
+    const SweepRun::RoundSection own = run.family_section(t.birth_plane, c);
+    if (side_of(other.centre.x()) == side_of(t.birth_centroid.x()) ||
+        own.radius * own.radius < kMinThighAreaRatio * other.radius * other.radius)
+      continue;
+    if (best == kNone || t.merge_plane - t.birth_plane > comps[best].merge_plane - comps[best].birth_plane) best = c;
+  }
+  return best;
+}
+
 VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
   VerticalReading r;
   const uint32_t n = run.spacing.count;
@@ -232,7 +274,8 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   r.leg[side_of(comps[a].birth_centroid.x())] = a;
   r.leg[side_of(comps[b].birth_centroid.x())] = b;
   r.legs_join_plane = run.join_plane(a, b);
-  r.crotch_plane = crotch_within_hole(run, a, b, r.legs_join_plane,
+  r.thigh = thigh_above_contact(run, a, r.legs_join_plane);
+  r.crotch_plane = crotch_within_hole(run, a, b, r.thigh == kNone ? r.legs_join_plane : comps[r.thigh].merge_plane,
                                       static_cast<uint32_t>(std::ceil(0.5f * opt.sections.max_hole * n)));
   const float crotch = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
   if (crotch < opt.min_crotch || crotch > opt.max_crotch) {
@@ -454,25 +497,30 @@ bool same_piece(const SweepComponent& a, const SweepComponent& b) {
   return a.birth_plane == b.birth_plane && a.merge_plane == b.merge_plane && a.birth_centroid == b.birth_centroid;
 }
 
-// An arm that touches the body below its armpit (a hand resting on a thigh, an elbow on the
-// waist) is, above the contact, a section that the sweep keeps in the touched part's
-// component, so the slices see no arm (hand on a thigh) or only its piece below the contact
-// (elbow on the waist: the armpit read at the elbow). The planes are swept again with
-// splits (SweepOptions::splits), and that reading is returned, with run.sweep left as its
-// own, where on at least one side it finds a new arm and on neither side it contradicts
-// the first: per side, the same arm or none in both, or a new arm that hangs
-// (kMinHangingArmSpan) and takes in the first's arm, if any. Otherwise nullopt, and
-// run.sweep as it was.
-std::optional<VerticalReading> read_touching_arms(SweepRun& run, const VerticalReading& plain,
-                                                  const SegmentationOptions& opt) {
+// Limbs that touch the body: an arm below its armpit (a hand resting on a thigh, an elbow on
+// the waist), the legs below the crotch (knees or thighs pressed together). Above the
+// contact the limb's section stays in the touched part's component, so the slices see no
+// arm (hand on a thigh) or only its piece below the contact (elbow on the waist: the armpit
+// read at the elbow), and the legs join at the contact (the crotch read there, or too low to
+// be one). The planes are swept again with splits (SweepOptions::splits), and that reading
+// is returned, with run.sweep left as its own, where it reads the legs and finds what the
+// first did not: the legs parting above a contact (the crotch higher, or the first read
+// none), or on a side a new arm that hangs (kMinHangingArmSpan) and takes in the first's
+// arm there, if any; where the first read the legs, neither side's arms may contradict
+// it (the same arm or none in both, or such a new arm). Otherwise nullopt, and run.sweep
+// as it was.
+std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const VerticalReading& plain,
+                                                   const SegmentationOptions& opt) {
   SweepOptions with_splits = run.sweep_options;
   with_splits.splits = true;
   Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, with_splits));
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
   const auto min_span = static_cast<uint32_t>(std::ceil(kMinHangingArmSpan * run.stature / run.spacing.step));
-  bool explains = split.crotch_ok(), more = false;
+  bool explains = split.crotch_ok();
+  bool more = split.thigh != kNone && (!plain.crotch_ok() || split.crotch_plane > plain.crotch_plane);
   for (int side : {kLeft, kRight}) {
+    if (!plain.crotch_ok()) break;
     const uint32_t was = plain.arm[side], arm = split.arm[side], piece = split.hand[side];
     if (was == kNone && arm == kNone) continue;
     if (was != kNone && arm != kNone && same_piece(first.components[was], comps[arm])) continue;
@@ -548,6 +596,21 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   SweepRun run = sweep_along(mesh, engine, Vec3::UnitZ(), opt.planes, stature, opt.sections);
   VerticalReading reading = read_vertical(run, opt);
   seg.crotch_source = "slices";
+  const auto read_touching = [&] {
+    std::optional<VerticalReading> touching = read_touching_limbs(run, reading, opt);
+    if (!touching) return;
+    if (touching->thigh != kNone)
+      seg.warnings.push_back("the legs touch below the crotch (knees or thighs together): the crotch was read where "
+                             "they part above the contact; check preview.svg");
+    for (int side : {kLeft, kRight})
+      if (touching->arm[side] != kNone && run.sweep.components[touching->arm[side]].split_from != kNone) {
+        seg.warnings.push_back("an arm touches the body below its armpit (a hand on a thigh, an elbow on the "
+                               "waist?): it was read from where it parts from the body; check preview.svg");
+        break;
+      }
+    reading = *touching;
+  };
+  read_touching();
   if (!reading.crotch_ok()) {
     // Maybe a skirt or coat: look for the legs inside it.
     CrossSectionOptions inner = opt.sections;
@@ -560,15 +623,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       seg.crotch_source = "inner shell";
       run = std::move(inner_run);
       reading = inner_reading;
+      read_touching();
     }
   }
   const uint32_t n = run.spacing.count;
-  if (reading.crotch_ok())
-    if (std::optional<VerticalReading> touching = read_touching_arms(run, reading, opt)) {
-      reading = *touching;
-      seg.warnings.push_back("an arm touches the body below its armpit (a hand on a thigh, an elbow on the waist?): "
-                             "it was read from where it parts from the body; check preview.svg");
-    }
   if (reading.crotch_ok()) {
     seg.crotch_z = run.spacing.value(reading.crotch_plane);
   } else if (opt.hip_height) {
@@ -678,6 +736,9 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
         if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
+          p = static_cast<uint8_t>(leg_part(side));
+        if (reading.thigh != kNone && owner == run.sweep.owner(reading.thigh, k) &&
+            k < comps[reading.thigh].merge_plane && side == side_of(comps[reading.thigh].birth_centroid.x()))
           p = static_cast<uint8_t>(leg_part(side));
         if (seg.arm_method[side] == ArmMethod::Lateral) continue;
         for (uint32_t piece : {reading.arm[side], reading.hand[side]})

@@ -28,6 +28,7 @@ struct GenArgs {
   bool cartoon = false;
   float traits = 0.3f;
   std::string touch = "none";
+  bool knees_together = false;
   bool quiet = false;
 };
 
@@ -40,6 +41,7 @@ ArchiveOptions archive_options(const GenArgs& a) {
   o.body.cartoon = a.cartoon;
   o.body.trait_probability = a.traits;
   o.body.touch = *parse_touch(a.touch);  // validated by CLI11
+  o.body.knees_together = a.knees_together;
   o.gen.target_triangles = a.tris;
   o.gen.artefacts = parse_artefacts(a.artefacts);
   o.artefact_probability = a.artefact_probability;
@@ -105,6 +107,7 @@ void add_gen_command(CLI::App& app) {
                   "where the arms of the down-pose bodies touch the body: none, hands_on_thighs, elbows_on_waist")
       ->check(CLI::IsMember({"none", "hands_on_thighs", "elbows_on_waist"}))
       ->capture_default_str();
+  cmd->add_flag("--knees-together", args->knees_together, "every body's knees pressed together (a pad of flesh joins them)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->callback([args] { run_gen(*args); });
 }

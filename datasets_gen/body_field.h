@@ -39,9 +39,9 @@ struct Primitive {
   enum class Kind : uint8_t { Capsule, Ellipsoid, Box };
   Kind kind = Kind::Capsule;
   Part part = Part::Torso;  // the body part this flesh belongs to (vertex labels)
-  // False for a pad that joins two parts where they touch (BodyParams::touch):
-  // it shapes the surface but names no part, so its surface takes the part of the
-  // nearest other flesh.
+  // False for a pad that joins two parts where they touch (BodyParams::touch,
+  // knees_together): it shapes the surface but names no part, so its surface takes the
+  // part of the nearest other flesh.
   bool names_part = true;
   uint8_t group = 0;        // blend group (BodyShape::group_k)
   // Capsule: a, b, ra, rb. Ellipsoid: a = centre, axes (columns, orthonormal), radii.

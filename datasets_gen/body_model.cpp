@@ -86,6 +86,7 @@ class Builder {
     add_torso_and_head(m);
     solve_legs(m);
     solve_arms(m);
+    if (P.knees_together) add_knee_pad();
     place_on_floor(m);
     return m;
   }
@@ -370,6 +371,13 @@ class Builder {
       m.armpits[i] = arms[i].root + Vec3(-side * 0.015f * H, -0.065f * H, 0);
       if (P.touch != Touch::None) add(touch_pad(arms[i], legs[i], i == 0 ? kHandL : kHandR));
     }
+  }
+
+  // BodyParams::knees_together: from knee to knee, in the legs' blend group.
+  void add_knee_pad() {
+    Primitive pad = Primitive::capsule(Part::Torso, kLegL, legs[0].mid, legs[1].mid, 0.02f * H, 0.02f * H);
+    pad.names_part = false;
+    add(pad);
   }
 
   // BodyParams::touch: from the middle of the hand to the thigh's axis at its height, or

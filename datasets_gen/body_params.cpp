@@ -112,6 +112,7 @@ nlohmann::json to_json(const BodyParams& p) {
   for (const Range& r : kRanges) j[r.name] = p.*r.field;
   j["fingers"] = p.fingers;
   j["touch"] = touch_name(p.touch);
+  j["knees_together"] = p.knees_together;
   j["pose"] = pose_name(p.pose);
   j["asymmetric_limb"] = limb_name(p.asymmetric_limb);
   return j;
@@ -210,6 +211,7 @@ BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options) {
     BodyParams p = draw(r, options, pose);
     if (acceptable(p, options.mesh_cell)) {
       if (pose == Pose::Down) p.touch = options.touch;
+      p.knees_together = options.knees_together;
       return p;
     }
   }

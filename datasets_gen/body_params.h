@@ -65,6 +65,10 @@ struct BodyParams {
                             // needed for the arm to clear torso and legs by min_gap below the
                             // armpit; BodyModel::arm_angle is the angle used.
   Touch touch = Touch::None;  // Down only; never drawn (RandomBodyOptions::touch sets it).
+  // The knees pressed together (heavier bodies, knock-knees): a pad of flesh from knee to
+  // knee (a capsule 0.02 of the stature in radius) that names no part. Any pose; never
+  // drawn (RandomBodyOptions::knees_together sets it).
+  bool knees_together = false;
   float elbow_bend = 0.0f;  // degrees, forearm bent forward; 0 .. 30 is "mild".
   float knee_bend = 0.0f;   // degrees between thigh and shin direction, knee forward; 0 .. 20.
   float leg_spread = 4.0f;  // degrees of each leg from vertical, outward. 0 = legs nearly
@@ -104,9 +108,10 @@ struct RandomBodyOptions {
   // The marching-cubes cell the body will be meshed with (see build_body_model), so the
   // acceptance checks below see the body as it will be built. 0: exact shape.
   float mesh_cell = 0.0f;
-  // Given to every Down body (BodyParams::touch), after the draw: the same seed gives the
-  // same body, touching or not.
+  // Given to every Down body (BodyParams::touch) and to every body (knees_together), after
+  // the draw: the same seed gives the same body, touching or not.
   Touch touch = Touch::None;
+  bool knees_together = false;
 };
 
 // A body drawn from `seed`: a child (1 in 5), an adult, or a cartoon (if allowed); the same

@@ -99,6 +99,7 @@ TEST(BodyParams, ValidationNamesTheField) {
   nlohmann::json j = to_json(BodyParams{});
   EXPECT_EQ(j["pose"], "a");
   EXPECT_EQ(j["touch"], "none");
+  EXPECT_EQ(j["knees_together"], false);
   EXPECT_EQ(j["stature"], 1.75f);
   EXPECT_TRUE(j.contains("asymmetric_limb") && j.contains("fingers") && j.contains("min_gap"));
 }

@@ -27,7 +27,7 @@ TEST(CliGen, WritesAnArchiveWithManifest) {
   const fs::path out = fs::path(BODYSKEL_BINARY_DIR) / "test_tmp" / "datasets_gen" / "cli";
   fs::remove_all(out);
   run({"--out", out.string(), "--count", "2", "--tris", "2000", "--seed", "5", "--pose", "down", "--artefacts",
-       "noise,holes", "--format", "stl", "--up", "z", "--units", "mm", "--yaw", "90", "--touch", "hands_on_thighs", "-q"});
+       "noise,holes", "--format", "stl", "--up", "z", "--units", "mm", "--yaw", "90", "--touch", "hands_on_thighs", "--knees-together", "-q"});
   std::ifstream m(out / "manifest.txt");
   std::stringstream s;
   s << m.rdbuf();
@@ -41,6 +41,7 @@ TEST(CliGen, WritesAnArchiveWithManifest) {
     EXPECT_EQ(g["frame"]["forward"], "+x");
     EXPECT_EQ(g["generator"]["body"]["pose"], "down");
     EXPECT_EQ(g["generator"]["body"]["touch"], "hands_on_thighs");
+    EXPECT_EQ(g["generator"]["body"]["knees_together"], true);
     EXPECT_EQ(g["generator"]["artefacts"]["enabled"], "noise,holes");
   }
 }

@@ -169,6 +169,24 @@ TEST(SyntheticBody, TouchingArmsMeetTheirThighsOrTheWaist) {
   }
 }
 
+// BodyParams::knees_together: one section at the knees, where the legs apart have two.
+TEST(SyntheticBody, KneesTogetherShareOneSectionAtTheKnees) {
+  for (uint64_t seed : {50, 51, 52}) {
+    RandomBodyOptions o;
+    const BodyParams apart = random_body_params(seed, o);
+    o.knees_together = true;
+    const BodyParams together = random_body_params(seed, o);
+    EXPECT_TRUE(together.knees_together);
+    GenOptions g;
+    g.target_triangles = 30000;
+    const SyntheticBody a = generate_body(apart, g), b = generate_body(together, g);
+    const float knee = a.joints[Joint::LeftKnee].y();
+    EXPECT_EQ(test::slice_loops(a.mesh, Vec3::UnitY(), knee), 2u) << "seed " << seed;
+    EXPECT_EQ(test::slice_loops(b.mesh, Vec3::UnitY(), knee), 1u) << "seed " << seed;
+    for (uint8_t p : b.vertex_part) EXPECT_LT(p, kPartCount);
+  }
+}
+
 // Each part's vertices form one connected region of the surface.
 TEST(SyntheticBody, VertexPartsAreConnectedRegions) {
   for (uint64_t seed : {60, 61, 62}) {
