@@ -3,6 +3,7 @@
 #include "fixtures.h"
 
 #include "core/error.h"
+#include "datasets_gen/synthetic_body.h"
 #include "pipeline/extract.h"
 
 #include <gtest/gtest.h>
@@ -52,6 +53,20 @@ TEST(Backends, OpenClAndTbbGiveTheSameLabelsAndJoints) {
       EXPECT_LT((a.joints.position[j] - b.joints.position[j]).norm(), tol)
           << name << " " << joint_name(static_cast<Joint>(j));
   }
+  // A body whose hands rest on its thighs and whose knees touch takes the second sweep,
+  // with splits, on both backends alike.
+  RandomBodyOptions touching{.pose = Pose::Down, .touch = Touch::HandsOnThighs, .knees_together = true};
+  GenOptions gen;
+  gen.target_triangles = 30000;
+  const SyntheticBody body = generate_body(random_body_params(3, touching), gen);
+  const ExtractResult a = extract_skeleton(body.mesh, test::tbb_engine());
+  const ExtractResult b = extract_skeleton(body.mesh, *opencl);
+  ASSERT_EQ(a.warnings.size(), 2u);  // the arms and the legs touch
+  EXPECT_EQ(a.warnings, b.warnings);
+  EXPECT_EQ(a.segmentation.vertex_part, b.segmentation.vertex_part);
+  for (int j = 0; j < kJointCount; ++j)
+    EXPECT_LT((a.joints.position[j] - b.joints.position[j]).norm(), 1e-4f * a.frame.stature)
+        << joint_name(static_cast<Joint>(j));
 }
 
 }  // namespace
