@@ -132,24 +132,28 @@ struct VerticalReading {
   bool crotch_ok() const { return problem.empty(); }
 };
 
-// True when, on plane k where legs a and b first share a component, their region is an
-// outer loop around at least two loops of a leg's size (half the smaller leg's cross-section
-// on the plane below): a skirt or coat hanging around the legs, not the crotch.
-bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b) {
+// True when, on plane k where legs a and b first share a component or on one of the
+// `above` planes over it, their region is an outer loop around at least two loops of a
+// leg's size (half the smaller leg's cross-section on the plane below k): a skirt or coat
+// hanging around the legs, not the crotch. Planes above: knees pressed together join the
+// legs below a skirt's hem.
+bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
   if (k == 0 || k == kNone) return false;
   const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
                                          run.family_area(k - 1, run.sweep.owner(b, k - 1)));
-  const PlaneSection& plane = run.planes[k];
   bool enclosed = false;
-  run.for_family(k, run.sweep.owner(a, k), [&](const Region& region) {
-    const Loop& outer = plane.loops[region.loops[0]];
-    int inside = 0;
-    for (size_t i = 1; i < region.loops.size(); ++i) {
-      const Loop& loop = plane.loops[region.loops[i]];
-      inside += loop.area > leg_area && point_in_polygon(outer.points, loop.centroid);
-    }
-    enclosed = enclosed || inside >= 2;
-  });
+  for (uint32_t q = k; q <= std::min(k + above, run.spacing.count - 1) && !enclosed; ++q) {
+    const PlaneSection& plane = run.planes[q];
+    run.for_family(q, run.sweep.owner(a, q), [&](const Region& region) {
+      const Loop& outer = plane.loops[region.loops[0]];
+      int inside = 0;
+      for (size_t i = 1; i < region.loops.size(); ++i) {
+        const Loop& loop = plane.loops[region.loops[i]];
+        inside += loop.area > leg_area && point_in_polygon(outer.points, loop.centroid);
+      }
+      enclosed = enclosed || inside >= 2;
+    });
+  }
   return enclosed;
 }
 
@@ -288,7 +292,8 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   }
   // Legs that meet as two loops inside a third (a skirt or coat hanging around them) have
   // not met at the crotch but at the garment's hem.
-  if (legs_enclosed(run, r.crotch_plane, a, b)) {
+  const auto hem_reach = static_cast<uint32_t>(std::ceil(kThighReach * run.stature / run.spacing.step));
+  if (legs_enclosed(run, r.crotch_plane, a, r.thigh == kNone ? b : r.thigh, hem_reach)) {
     r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
                 " % of the stature inside an enclosing shell";
     r.garment_possible = true;
@@ -507,8 +512,9 @@ bool same_piece(const SweepComponent& a, const SweepComponent& b) {
 // first did not: the legs parting above a contact (the crotch higher, or the first read
 // none), or on a side a new arm that hangs (kMinHangingArmSpan) and takes in the first's
 // arm there, if any; where the first read the legs, neither side's arms may contradict
-// it (the same arm or none in both, or such a new arm). Otherwise nullopt, and run.sweep
-// as it was.
+// it (the same arm or none in both, or such a new arm). Also where it finds the legs
+// parting above a contact only to meet inside a skirt (a garment verdict). Otherwise
+// nullopt, and run.sweep as it was.
 std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const VerticalReading& plain,
                                                    const SegmentationOptions& opt) {
   SweepOptions with_splits = run.sweep_options;
@@ -537,7 +543,11 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
     explains = explains && touching;
     more = more || touching;
   }
-  if (explains && more) return split;
+  // Knees together under a skirt: the first read the crotch at the knees; the thigh that
+  // parts above them meets the other inside the skirt's loop, and that garment verdict
+  // sends the caller to the inner shell.
+  const bool hem = plain.crotch_ok() && !split.crotch_ok() && split.garment_possible && split.thigh != kNone;
+  if ((explains && more) || hem) return split;
   run.sweep = std::move(first);
   return std::nullopt;
 }
@@ -599,7 +609,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   const auto read_touching = [&] {
     std::optional<VerticalReading> touching = read_touching_limbs(run, reading, opt);
     if (!touching) return;
-    if (touching->thigh != kNone)
+    if (touching->thigh != kNone && touching->crotch_ok())
       seg.warnings.push_back("the legs touch below the crotch (knees or thighs together): the crotch was read where "
                              "they part above the contact; check preview.svg");
     for (int side : {kLeft, kRight})

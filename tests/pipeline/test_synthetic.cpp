@@ -787,28 +787,34 @@ TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
   // measured 2026-12-24 on seeds 1-12 (mixed poses, 30k triangles): 5 of 12 not extracted,
   // the rest 4.5-5.0 % mean error of all joints. Swept with splits, the thighs part again
   // above the knees and meet at the crotch: 1.25 % against 1.23 % for the same bodies with
-  // their knees apart, labels 98.3 % both (every artefact but the skirt, which keeps the
-  // thighs in one section down to its hem: 1.58 / 1.62 %).
-  for (Pose pose : {Pose::T, Pose::A, Pose::Down})
-    for (uint64_t seed : {3u, 11u}) {
-      SCOPED_TRACE(std::string(pose_name(pose)) + " seed " + std::to_string(seed));
-      GenOptions gen;
-      gen.target_triangles = 30000;
-      const SyntheticBody free = generate_body(random_body_params(seed, {.pose = pose}), gen);
-      const SyntheticBody body = generate_body(random_body_params(seed, {.pose = pose, .knees_together = true}), gen);
-      const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
-      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      EXPECT_FALSE(warned(apart, "legs touch"));
-      EXPECT_TRUE(warned(r, "legs touch"));
-      EXPECT_EQ(r.segmentation.crotch_source, "slices");
-      // Where the same body with its knees apart has them (the pelvis's own convention
-      // puts it up to 5 % of stature from the generator's in either).
-      // Measured 2026-12-24: at most 1.3 % (the knees, whose shape the pad changes).
-      for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
-        EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j);
-      EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + 0.003f);
-      EXPECT_GE(label_agreement(body, r), 0.97);
-    }
+  // their knees apart, labels 98.3 % both. Under a skirt whose hem hangs just above the
+  // knees, the thighs part inside it: a skirt's loop round the legs within 0.1 of the
+  // stature above their join sends them to the inner shell (seeds 1-8 with a skirt: 4.2 ->
+  // 1.27 %, knees apart 1.24 %; with every artefact 1.61 / 1.63 %).
+  Artefacts skirt;
+  skirt.skirt = true;
+  for (const Artefacts& artefacts : {Artefacts{}, skirt})
+    for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+      for (uint64_t seed : {3u, 11u}) {
+        SCOPED_TRACE(std::string(pose_name(pose)) + " seed " + std::to_string(seed) + " " + to_string(artefacts));
+        GenOptions gen;
+        gen.target_triangles = 30000;
+        gen.artefacts = artefacts;
+        const SyntheticBody free = generate_body(random_body_params(seed, {.pose = pose}), gen);
+        const SyntheticBody body = generate_body(random_body_params(seed, {.pose = pose, .knees_together = true}), gen);
+        const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
+        const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+        EXPECT_FALSE(warned(apart, "legs touch"));
+        EXPECT_TRUE(warned(r, "legs touch"));
+        EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
+        // Where the same body with its knees apart has them (the pelvis's own convention
+        // puts it up to 5 % of stature from the generator's in either). Measured
+        // 2026-12-24: at most 1.3 % (the knees, whose shape the pad changes).
+        for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
+          EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j);
+        EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + 0.003f);
+        EXPECT_GE(label_agreement(body, r), 0.97);
+      }
 }
 
 TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
