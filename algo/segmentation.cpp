@@ -300,18 +300,21 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     return r;
   }
   // Arms: long-lived components that join the trunk above the crotch; per side the one
-  // that joins last (its fingers joined it before).
+  // that joins last (its fingers joined it before). An arm that split off above a contact
+  // lives from its piece below the contact on (piece_below_contact), but must persist
+  // itself (a hole near the armpit splits off crumbs of a plane or two).
   const uint32_t arm_planes = std::max<uint32_t>(persistent, planes_for(opt.min_arm_length));
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& comp = comps[c];
     if (c == a || c == b || comp.merge_plane == kNone || comp.merge_plane <= r.crotch_plane) continue;
-    if (run.lifetime(c) < arm_planes) continue;
-    if (run.sweep.owner(comp.merged_into, comp.merge_plane) != run.sweep.owner(a, comp.merge_plane)) continue;
-    uint32_t& best = r.arm[side_of(comp.birth_centroid.x())];
-    if (best == kNone || comp.merge_plane > comps[best].merge_plane) best = c;
+    if (run.lifetime(c) < persistent ||
+        run.sweep.owner(comp.merged_into, comp.merge_plane) != run.sweep.owner(a, comp.merge_plane))
+      continue;
+    const uint32_t piece = piece_below_contact(run, c);
+    if (comp.merge_plane - comps[piece != kNone ? piece : c].birth_plane < arm_planes) continue;
+    const int side = side_of(comp.birth_centroid.x());
+    if (r.arm[side] == kNone || comp.merge_plane > comps[r.arm[side]].merge_plane) r.arm[side] = c, r.hand[side] = piece;
   }
-  for (int side : {kLeft, kRight})
-    if (r.arm[side] != kNone) r.hand[side] = piece_below_contact(run, r.arm[side]);
   return r;
 }
 
@@ -532,10 +535,12 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
     if (was != kNone && arm != kNone && same_piece(first.components[was], comps[arm])) continue;
     // The split arm must take in the first's: as its piece below the contact (an elbow on
     // the waist), or as its part above a hole that the first sweep could not bridge (the
-    // arm's sections there were the touched part's component).
+    // arm's sections there were the touched part's component; the armpit may come a plane
+    // or two apart, where the splits change which sections merge first).
     const auto takes_in = [&](const SweepComponent& w) {
+      const uint32_t m = comps[arm].merge_plane;
       return (piece != kNone && same_piece(w, comps[piece])) ||
-             (w.merge_plane == comps[arm].merge_plane && w.birth_plane > comps[arm].birth_plane);
+             (w.merge_plane + 2 >= m && w.merge_plane <= m + 2 && w.birth_plane > comps[arm].birth_plane);
     };
     const bool touching = arm != kNone &&
                           comps[arm].merge_plane - comps[piece != kNone ? piece : arm].birth_plane >= min_span &&

@@ -757,28 +757,32 @@ TEST(Synthetic, ArmsTouchingTheBodyAreReadFromWhereTheyPart) {
   // 16 % off. Read again with splits (measured 2026-12-24, Down bodies of seeds 1-12, 30k
   // triangles): mean core error 1.22 % of stature with the hands on the thighs, 1.24 % with
   // the elbows on the waist, 1.21 % with the same arms free; labels 95.0-97.7 % (what is
-  // left is the pad's flesh between the hand and the hip) and 96.8-99.1 %.
-  for (Touch touch : {Touch::HandsOnThighs, Touch::ElbowsOnWaist})
-    for (uint64_t seed : {3u, 11u}) {
-      SCOPED_TRACE(std::string(touch_name(touch)) + " seed " + std::to_string(seed));
-      GenOptions gen;
-      gen.target_triangles = 30000;
-      const SyntheticBody free = generate_body(random_body_params(seed, {.pose = Pose::Down}), gen);
-      const SyntheticBody body = generate_body(random_body_params(seed, {.pose = Pose::Down, .touch = touch}), gen);
-      const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
-      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      EXPECT_FALSE(warned(apart, "touches the body"));
-      EXPECT_TRUE(warned(r, "touches the body"));
-      for (int side : {0, 1}) EXPECT_EQ(r.segmentation.arm_method[side], ArmMethod::Vertical);
-      for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftElbow, Joint::RightElbow,
-                      Joint::LeftWrist, Joint::RightWrist})
-        EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
-      EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + 0.003f);
-      EXPECT_GE(label_agreement(body, r), 0.95);
-      RecordProperty(std::string(touch_name(touch)) + "_seed" + std::to_string(seed),
-                     std::to_string(mean_joint_error(body, r)) + " vs " + std::to_string(mean_joint_error(free, apart)) +
-                         " labels " + std::to_string(label_agreement(body, r)));
-    }
+  // left is the pad's flesh between the hand and the hip) and 96.8-99.1 %. With holes, an
+  // upper arm born again above a hole at the elbow's contact (seed 3) counts its forearm
+  // below the contact as its own: elbows 2.41 -> 1.63 % over seeds 1-12 (free 1.42 %).
+  Artefacts holes;
+  holes.holes = true;
+  for (const Artefacts& artefacts : {Artefacts{}, holes})
+    for (Touch touch : {Touch::HandsOnThighs, Touch::ElbowsOnWaist})
+      for (uint64_t seed : {3u, 11u}) {
+        SCOPED_TRACE(std::string(touch_name(touch)) + " seed " + std::to_string(seed) + " " + to_string(artefacts));
+        GenOptions gen;
+        gen.target_triangles = 30000;
+        gen.artefacts = artefacts;
+        const SyntheticBody free = generate_body(random_body_params(seed, {.pose = Pose::Down}), gen);
+        const SyntheticBody body = generate_body(random_body_params(seed, {.pose = Pose::Down, .touch = touch}), gen);
+        const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
+        const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+        EXPECT_FALSE(warned(apart, "touches the body"));
+        EXPECT_TRUE(warned(r, "touches the body"));
+        for (int side : {0, 1}) EXPECT_EQ(r.segmentation.arm_method[side], ArmMethod::Vertical);
+        for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftElbow, Joint::RightElbow,
+                        Joint::LeftWrist, Joint::RightWrist})
+          EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+        const bool clean = !artefacts.any();
+        EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + (clean ? 0.003f : 0.006f));
+        EXPECT_GE(label_agreement(body, r), clean ? 0.95 : 0.94);
+      }
 }
 
 TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
