@@ -299,22 +299,36 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     r.garment_possible = true;
     return r;
   }
-  // Arms: long-lived components that join the trunk above the crotch; per side the one
-  // that joins last (its fingers joined it before). An arm that split off above a contact
-  // lives from its piece below the contact on (piece_below_contact), but must persist
-  // itself (a hole near the armpit splits off crumbs of a plane or two).
+  // Arms: long-lived components that join the trunk above the crotch, born off the mirror
+  // plane (an arm hangs beside the body; a ponytail or a braid down the back hangs behind
+  // it). An arm that split off above a contact lives from its piece below the contact on
+  // (piece_below_contact), but must persist itself (a hole near the armpit splits off
+  // crumbs of a plane or two). Per side, of those that do not hang from above another's
+  // top (a pigtail beside the head hangs above the armpit), the one that joins last (its
+  // fingers joined it before).
+  struct Candidate {
+    uint32_t arm, piece, lowest;
+  };
+  std::vector<Candidate> candidates[2];
   const uint32_t arm_planes = std::max<uint32_t>(persistent, planes_for(opt.min_arm_length));
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& comp = comps[c];
-    if (c == a || c == b || comp.merge_plane == kNone || comp.merge_plane <= r.crotch_plane) continue;
-    if (run.lifetime(c) < persistent ||
+    if (c == a || c == b || comp.merge_plane == kNone || comp.merge_plane <= r.crotch_plane ||
+        std::abs(comp.birth_centroid.x()) <= kUnlinkedOffCentre * run.stature || run.lifetime(c) < persistent ||
         run.sweep.owner(comp.merged_into, comp.merge_plane) != run.sweep.owner(a, comp.merge_plane))
       continue;
     const uint32_t piece = piece_below_contact(run, c);
-    if (comp.merge_plane - comps[piece != kNone ? piece : c].birth_plane < arm_planes) continue;
-    const int side = side_of(comp.birth_centroid.x());
-    if (r.arm[side] == kNone || comp.merge_plane > comps[r.arm[side]].merge_plane) r.arm[side] = c, r.hand[side] = piece;
+    const uint32_t lowest = comps[piece != kNone ? piece : c].birth_plane;
+    if (comp.merge_plane - lowest >= arm_planes) candidates[side_of(comp.birth_centroid.x())].push_back({c, piece, lowest});
   }
+  for (int side : {kLeft, kRight})
+    for (const Candidate& c : candidates[side]) {
+      const bool hangs_above = std::any_of(candidates[side].begin(), candidates[side].end(), [&](const Candidate& o) {
+        return comps[o.arm].merge_plane < c.lowest;
+      });
+      if (!hangs_above && (r.arm[side] == kNone || comps[c.arm].merge_plane > comps[r.arm[side]].merge_plane))
+        r.arm[side] = c.arm, r.hand[side] = c.piece;
+    }
   return r;
 }
 

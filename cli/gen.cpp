@@ -29,6 +29,7 @@ struct GenArgs {
   float traits = 0.3f;
   std::string touch = "none";
   bool knees_together = false;
+  std::string hair = "none";
   bool quiet = false;
 };
 
@@ -42,6 +43,7 @@ ArchiveOptions archive_options(const GenArgs& a) {
   o.body.trait_probability = a.traits;
   o.body.touch = *parse_touch(a.touch);  // validated by CLI11
   o.body.knees_together = a.knees_together;
+  o.body.hair = *parse_hair(a.hair);  // validated by CLI11
   o.gen.target_triangles = a.tris;
   o.gen.artefacts = parse_artefacts(a.artefacts);
   o.artefact_probability = a.artefact_probability;
@@ -108,6 +110,9 @@ void add_gen_command(CLI::App& app) {
       ->check(CLI::IsMember({"none", "hands_on_thighs", "elbows_on_waist"}))
       ->capture_default_str();
   cmd->add_flag("--knees-together", args->knees_together, "every body's knees pressed together (a pad of flesh joins them)");
+  cmd->add_option("--hair", args->hair, "hair hanging from the back of every head: none, ponytail, pigtails")
+      ->check(CLI::IsMember({"none", "ponytail", "pigtails"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->callback([args] { run_gen(*args); });
 }

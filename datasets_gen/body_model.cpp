@@ -87,6 +87,7 @@ class Builder {
     solve_legs(m);
     solve_arms(m);
     if (P.knees_together) add_knee_pad();
+    if (P.hair != Hair::None) add_hair();
     place_on_floor(m);
     return m;
   }
@@ -370,6 +371,17 @@ class Builder {
       const float side = i == 0 ? 1.0f : -1.0f;
       m.armpits[i] = arms[i].root + Vec3(-side * 0.015f * H, -0.065f * H, 0);
       if (P.touch != Touch::None) add(touch_pad(arms[i], legs[i], i == 0 ? kHandL : kHandR));
+    }
+  }
+
+  // BodyParams::hair: from just behind the back of the skull, at the head joint's height,
+  // down and a little back, clear of the neck, in the head's blend group.
+  void add_hair() {
+    const Vec3 head(0, y_chin + 0.3f * hh, -0.05f * hh);  // the head joint
+    const float len = P.hair_length * H;
+    for (float x : P.hair == Hair::Ponytail ? std::vector<float>{0.0f} : std::vector<float>{-0.25f, 0.25f}) {
+      const Vec3 top = head + Vec3(x * hh, 0, -0.06f * H);
+      add(Primitive::capsule(Part::Torso, kHead, top, top + Vec3(0, -len, -0.02f * H), 0.022f * H, 0.012f * H));
     }
   }
 

@@ -46,6 +46,21 @@ std::optional<Touch> parse_touch(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view hair_name(Hair h) {
+  switch (h) {
+    case Hair::None: return "none";
+    case Hair::Ponytail: return "ponytail";
+    case Hair::Pigtails: return "pigtails";
+  }
+  return "?";
+}
+
+std::optional<Hair> parse_hair(std::string_view text) {
+  for (Hair h : {Hair::None, Hair::Ponytail, Hair::Pigtails})
+    if (text == hair_name(h)) return h;
+  return std::nullopt;
+}
+
 std::string_view limb_name(Limb l) {
   switch (l) {
     case Limb::None: return "none";
@@ -66,7 +81,7 @@ struct Range {
 };
 
 // Accepted ranges: the documented ones, a little wider.
-constexpr std::array<Range, 23> kRanges{{
+constexpr std::array<Range, 24> kRanges{{
     {"stature", &BodyParams::stature, 0.5f, 2.5f},
     {"head", &BodyParams::head, 0.08f, 0.34f},
     {"neck", &BodyParams::neck, 0.01f, 0.08f},
@@ -90,6 +105,7 @@ constexpr std::array<Range, 23> kRanges{{
     {"asymmetry_length", &BodyParams::asymmetry_length, 0.9f, 1.15f},
     {"asymmetry_thickness", &BodyParams::asymmetry_thickness, 0.9f, 1.15f},
     {"min_gap", &BodyParams::min_gap, 0.001f, 0.03f},
+    {"hair_length", &BodyParams::hair_length, 0.05f, 0.3f},
 }};
 
 }  // namespace
@@ -113,6 +129,7 @@ nlohmann::json to_json(const BodyParams& p) {
   j["fingers"] = p.fingers;
   j["touch"] = touch_name(p.touch);
   j["knees_together"] = p.knees_together;
+  j["hair"] = hair_name(p.hair);
   j["pose"] = pose_name(p.pose);
   j["asymmetric_limb"] = limb_name(p.asymmetric_limb);
   return j;
@@ -212,6 +229,7 @@ BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options) {
     if (acceptable(p, options.mesh_cell)) {
       if (pose == Pose::Down) p.touch = options.touch;
       p.knees_together = options.knees_together;
+      p.hair = options.hair;
       return p;
     }
   }

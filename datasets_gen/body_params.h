@@ -30,6 +30,14 @@ enum class Touch : uint8_t { None, HandsOnThighs, ElbowsOnWaist };
 std::string_view touch_name(Touch t);                     // "none", "hands_on_thighs", "elbows_on_waist"
 std::optional<Touch> parse_touch(std::string_view text);  // those names
 
+// Hair hanging from the back of the head, as scans of long hair tied up show: none, one
+// ponytail on the mirror plane, or two pigtails a quarter of the head's height to either
+// side. Each a tapering capsule (radius 0.022 -> 0.012 of the stature) from just behind
+// the skull down, clear of the neck, of the torso's flesh.
+enum class Hair : uint8_t { None, Ponytail, Pigtails };
+std::string_view hair_name(Hair h);                     // "none", "ponytail", "pigtails"
+std::optional<Hair> parse_hair(std::string_view text);  // those names
+
 // The limb an asymmetry applies to.
 enum class Limb : uint8_t { None, LeftArm, RightArm, LeftLeg, RightLeg };
 std::string_view limb_name(Limb l);  // "none", "left_arm", ...
@@ -69,6 +77,8 @@ struct BodyParams {
   // knee (a capsule 0.02 of the stature in radius) that names no part. Any pose; never
   // drawn (RandomBodyOptions::knees_together sets it).
   bool knees_together = false;
+  Hair hair = Hair::None;     // never drawn (RandomBodyOptions::hair sets it)
+  float hair_length = 0.1f;   // / stature, 0.05 .. 0.3: how far the hair hangs
   float elbow_bend = 0.0f;  // degrees, forearm bent forward; 0 .. 30 is "mild".
   float knee_bend = 0.0f;   // degrees between thigh and shin direction, knee forward; 0 .. 20.
   float leg_spread = 4.0f;  // degrees of each leg from vertical, outward. 0 = legs nearly
@@ -112,6 +122,7 @@ struct RandomBodyOptions {
   // the draw: the same seed gives the same body, touching or not.
   Touch touch = Touch::None;
   bool knees_together = false;
+  Hair hair = Hair::None;  // given to every body, like knees_together
 };
 
 // A body drawn from `seed`: a child (1 in 5), an adult, or a cartoon (if allowed); the same

@@ -100,6 +100,11 @@ TEST(BodyParams, ValidationNamesTheField) {
   EXPECT_EQ(j["pose"], "a");
   EXPECT_EQ(j["touch"], "none");
   EXPECT_EQ(j["knees_together"], false);
+  EXPECT_EQ(j["hair"], "none");
+  for (Hair h : {Hair::None, Hair::Ponytail, Hair::Pigtails}) EXPECT_EQ(parse_hair(hair_name(h)), h);
+  p = {};
+  p.hair_length = 0.5f;
+  EXPECT_THROW(validate(p), InputError);
   EXPECT_EQ(j["stature"], 1.75f);
   EXPECT_TRUE(j.contains("asymmetric_limb") && j.contains("fingers") && j.contains("min_gap"));
 }

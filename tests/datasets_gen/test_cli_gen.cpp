@@ -27,7 +27,7 @@ TEST(CliGen, WritesAnArchiveWithManifest) {
   const fs::path out = fs::path(BODYSKEL_BINARY_DIR) / "test_tmp" / "datasets_gen" / "cli";
   fs::remove_all(out);
   run({"--out", out.string(), "--count", "2", "--tris", "2000", "--seed", "5", "--pose", "down", "--artefacts",
-       "noise,holes", "--format", "stl", "--up", "z", "--units", "mm", "--yaw", "90", "--touch", "hands_on_thighs", "--knees-together", "-q"});
+       "noise,holes", "--format", "stl", "--up", "z", "--units", "mm", "--yaw", "90", "--touch", "hands_on_thighs", "--knees-together", "--hair", "pigtails", "-q"});
   std::ifstream m(out / "manifest.txt");
   std::stringstream s;
   s << m.rdbuf();
@@ -42,6 +42,7 @@ TEST(CliGen, WritesAnArchiveWithManifest) {
     EXPECT_EQ(g["generator"]["body"]["pose"], "down");
     EXPECT_EQ(g["generator"]["body"]["touch"], "hands_on_thighs");
     EXPECT_EQ(g["generator"]["body"]["knees_together"], true);
+    EXPECT_EQ(g["generator"]["body"]["hair"], "pigtails");
     EXPECT_EQ(g["generator"]["artefacts"]["enabled"], "noise,holes");
   }
 }
@@ -52,6 +53,7 @@ TEST(CliGen, RejectsBadArguments) {
   EXPECT_THROW(run({"--out", "x", "--tris", "10"}), CLI::ValidationError);
   EXPECT_THROW(run({"--out", "x", "--format", "fbx"}), CLI::ValidationError);
   EXPECT_THROW(run({"--out", "x", "--touch", "knees"}), CLI::ValidationError);
+  EXPECT_THROW(run({"--out", "x", "--hair", "bun"}), CLI::ValidationError);
   const fs::path out = fs::path(BODYSKEL_BINARY_DIR) / "test_tmp" / "datasets_gen" / "cli_bad";
   EXPECT_THROW(run({"--out", out.string(), "--artefacts", "mud", "--tris", "1000"}), InputError);
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <queue>
 
 namespace bodyskel {
@@ -184,6 +185,33 @@ TEST(SyntheticBody, KneesTogetherShareOneSectionAtTheKnees) {
     EXPECT_EQ(test::slice_loops(a.mesh, Vec3::UnitY(), knee), 2u) << "seed " << seed;
     EXPECT_EQ(test::slice_loops(b.mesh, Vec3::UnitY(), knee), 1u) << "seed " << seed;
     for (uint8_t p : b.vertex_part) EXPECT_LT(p, kPartCount);
+  }
+}
+
+// BodyParams::hair: the surface 0.08 of the stature below the head joint reaches 0.015 of
+// the stature or more farther back than the bald body's (its neck), and is torso.
+TEST(SyntheticBody, HairHangsBehindTheNeck) {
+  RandomBodyOptions o;
+  o.pose = Pose::A;
+  GenOptions g;
+  g.target_triangles = 30000;
+  // The rearmost z (the generator faces +z) of the surface in a band at that height,
+  // from the head joint's (the output frame centres each body on its own box).
+  const auto rearmost = [](const SyntheticBody& b, bool torso_only) {
+    const float H = stature(b), y = b.joints[Joint::Head].y() - 0.08f * H;
+    float back = std::numeric_limits<float>::infinity();
+    for (uint32_t v = 0; v < b.mesh.vertex_count(); ++v)
+      if (std::abs(b.mesh.positions[v].y() - y) < 0.01f * H && (!torso_only || b.vertex_part[v] == uint8_t(Part::Torso)))
+        back = std::min(back, b.mesh.positions[v].z());
+    return back - b.joints[Joint::Head].z();
+  };
+  const SyntheticBody bald = generate_body(random_body_params(50, o), g);
+  for (Hair hair : {Hair::Ponytail, Hair::Pigtails}) {
+    o.hair = hair;
+    const SyntheticBody b = generate_body(random_body_params(50, o), g);
+    EXPECT_LT(rearmost(b, false), rearmost(bald, false) - 0.015f * stature(b)) << hair_name(hair);
+    EXPECT_EQ(rearmost(b, true), rearmost(b, false)) << hair_name(hair);
+    EXPECT_EQ(b.params["body"]["hair"], hair_name(hair));
   }
 }
 
