@@ -210,6 +210,37 @@ uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   return best;
 }
 
+// Planes over which upper_arm_degrees reads an arm's slant: 8 % of stature below the
+// armpit, about half an upper arm.
+constexpr float kUpperArmWindow = 0.08f;
+
+// Degrees from vertical of the least-squares line of centre against height (the slope
+// from point_spread's scatter) through the centres of arm component c's sections on the
+// planes from kUpperArmWindow below its armpit (or from its birth, for an arm held out so
+// far that it spans fewer planes) up to it. Planes where a hole took the arm's section
+// are skipped; nullopt where fewer than half the planes, or fewer than two, have one.
+std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
+  const SweepComponent& arm = run.sweep.components[c];
+  const auto window = static_cast<uint32_t>(std::ceil(kUpperArmWindow * static_cast<float>(run.spacing.count)));
+  const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
+  std::vector<Vec3> centres;
+  for (uint32_t k = bottom; k <= top; ++k) {
+    Vec2 sum = Vec2::Zero();
+    float area = 0;
+    run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) { sum += r.area * r.centroid, area += r.area; });
+    if (area > 0) centres.emplace_back(sum.x() / area, sum.y() / area, run.planes[k].value);
+  }
+  if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
+  const Eigen::Matrix3d scatter = point_spread<double>(centres).scatter;
+  const double across = std::hypot(scatter(0, 2), scatter(1, 2)) / scatter(2, 2);  // per unit height
+  return static_cast<float>(std::atan(across) * 180.0 / std::numbers::pi);
+}
+
+// An arm reaches at least this far (fraction of stature) from its armpit down to its lowest
+// section, times the cosine of its slant: a cartoon's short arm hangs about 0.28 from
+// axilla to fingertips, a ponytail or pigtail 0.1 (and the slices see it hang straight).
+constexpr float kMinArmReach = 0.18f;
+
 // How far above the plane where the legs join (fraction of stature) a thigh may part from
 // the other leg again (the contact of two knees or thighs is a few percent high), and the
 // least area of its first section against the other leg's there (a thigh parts from a
@@ -319,6 +350,9 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
       continue;
     const uint32_t piece = piece_below_contact(run, c);
     const uint32_t lowest = comps[piece != kNone ? piece : c].birth_plane;
+    const std::optional<float> slant = upper_arm_degrees(run, c);
+    const float reach = static_cast<float>(comp.merge_plane - lowest) * run.spacing.step;
+    if (slant && reach < kMinArmReach * run.stature * std::cos(*slant * std::numbers::pi_v<float> / 180.0f)) continue;
     if (comp.merge_plane - lowest >= arm_planes) candidates[side_of(comp.birth_centroid.x())].push_back({c, piece, lowest});
   }
   for (int side : {kLeft, kRight})
@@ -330,32 +364,6 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
         r.arm[side] = c.arm, r.hand[side] = c.piece;
     }
   return r;
-}
-
-// Planes over which upper_arm_degrees reads an arm's slant: 8 % of stature below the
-// armpit, about half an upper arm.
-constexpr float kUpperArmWindow = 0.08f;
-
-// Degrees from vertical of the least-squares line of centre against height (the slope
-// from point_spread's scatter) through the centres of arm component c's sections on the
-// planes from kUpperArmWindow below its armpit (or from its birth, for an arm held out so
-// far that it spans fewer planes) up to it. Planes where a hole took the arm's section
-// are skipped; nullopt where fewer than half the planes, or fewer than two, have one.
-std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
-  const SweepComponent& arm = run.sweep.components[c];
-  const auto window = static_cast<uint32_t>(std::ceil(kUpperArmWindow * static_cast<float>(run.spacing.count)));
-  const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
-  std::vector<Vec3> centres;
-  for (uint32_t k = bottom; k <= top; ++k) {
-    Vec2 sum = Vec2::Zero();
-    float area = 0;
-    run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) { sum += r.area * r.centroid, area += r.area; });
-    if (area > 0) centres.emplace_back(sum.x() / area, sum.y() / area, run.planes[k].value);
-  }
-  if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
-  const Eigen::Matrix3d scatter = point_spread<double>(centres).scatter;
-  const double across = std::hypot(scatter(0, 2), scatter(1, 2)) / scatter(2, 2);  // per unit height
-  return static_cast<float>(std::atan(across) * 180.0 / std::numbers::pi);
 }
 
 // Two arms' slants (upper_arm_degrees) this close are one symmetric pose's: their mean

@@ -827,25 +827,28 @@ TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // their side (in a T-pose, where no arm is cut off, they were the only candidates): they
   // were taken for arms. Measured 2026-12-24 on seeds 1-12 at 30k, mean error of all joints
   // in T / A / down: ponytail 5.0 / 5.1 / 8.5 %, pigtails 15.7 / 6.6 / 2.3 % of stature
-  // (1.3 / 1.3 / 1.1 % without hair). Arms are now born off the mirror plane and do not
-  // hang from above another candidate's top: ponytail 1.37 / 1.28 / 1.09 %, pigtails
-  // 1.90 / 1.30 / 1.15 % (a T-posed toddler's pigtails, a quarter of its big head's
-  // height from the mirror plane, lie at the 0.05 of the stature threshold: 7.8 %).
+  // (1.3 / 1.3 / 1.1 % without hair). Arms are now born off the mirror plane, do not hang
+  // from above another candidate's top, and reach kMinArmReach times the cosine of their
+  // slant below the armpit (seed 7's T-posed toddler has pigtails a quarter of its big
+  // head's height out, beyond the mirror plane's 0.05: 7.8 % without that): ponytail
+  // 1.37 / 1.28 / 1.09 %, pigtails 1.36 / 1.30 / 1.15 %.
   for (Hair hair : {Hair::Ponytail, Hair::Pigtails})
-    for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
-      SCOPED_TRACE(std::string(hair_name(hair)) + " " + std::string(pose_name(pose)));
-      GenOptions gen;
-      gen.target_triangles = 30000;
-      const SyntheticBody bald = generate_body(random_body_params(3, {.pose = pose}), gen);
-      const SyntheticBody body = generate_body(random_body_params(3, {.pose = pose, .hair = hair}), gen);
-      const ExtractResult plain = extract_skeleton(bald.mesh, test::tbb_engine());
-      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      for (int side : {0, 1}) EXPECT_EQ(r.segmentation.arm_method[side], plain.segmentation.arm_method[side]);
-      for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftElbow, Joint::RightElbow,
-                      Joint::LeftWrist, Joint::RightWrist, Joint::LeftHand, Joint::RightHand})
-        EXPECT_LT((r.joints[j] - plain.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j);
-      EXPECT_LT(mean_joint_error(body, r), mean_joint_error(bald, plain) + 0.003f);
-    }
+    for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+      for (uint64_t seed : {3u, 7u}) {
+        SCOPED_TRACE(std::string(hair_name(hair)) + " " + std::string(pose_name(pose)) + " seed " +
+                     std::to_string(seed));
+        GenOptions gen;
+        gen.target_triangles = 30000;
+        const SyntheticBody bald = generate_body(random_body_params(seed, {.pose = pose}), gen);
+        const SyntheticBody body = generate_body(random_body_params(seed, {.pose = pose, .hair = hair}), gen);
+        const ExtractResult plain = extract_skeleton(bald.mesh, test::tbb_engine());
+        const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+        for (int side : {0, 1}) EXPECT_EQ(r.segmentation.arm_method[side], plain.segmentation.arm_method[side]);
+        for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftElbow, Joint::RightElbow,
+                        Joint::LeftWrist, Joint::RightWrist, Joint::LeftHand, Joint::RightHand})
+          EXPECT_LT((r.joints[j] - plain.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j);
+        EXPECT_LT(mean_joint_error(body, r), mean_joint_error(bald, plain) + 0.003f);
+      }
 }
 
 TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
