@@ -225,10 +225,8 @@ std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
   const uint32_t top = arm.merge_plane - 1, bottom = std::max(arm.birth_plane, top - std::min(top, window));
   std::vector<Vec3> centres;
   for (uint32_t k = bottom; k <= top; ++k) {
-    Vec2 sum = Vec2::Zero();
-    float area = 0;
-    run.for_family(k, run.sweep.owner(c, k), [&](const Region& r) { sum += r.area * r.centroid, area += r.area; });
-    if (area > 0) centres.emplace_back(sum.x() / area, sum.y() / area, run.planes[k].value);
+    const SweepRun::RoundSection section = run.family_section(k, run.sweep.owner(c, k));
+    if (section.radius > 0) centres.emplace_back(section.centre.x(), section.centre.y(), run.planes[k].value);
   }
   if (centres.size() < 2 || 2 * centres.size() < top - bottom + 1) return std::nullopt;
   const Eigen::Matrix3d scatter = point_spread<double>(centres).scatter;
