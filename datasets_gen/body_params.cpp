@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace bodyskel {
 
@@ -31,35 +32,36 @@ std::optional<Pose> parse_pose(std::string_view text) {
   return std::nullopt;
 }
 
-std::string_view touch_name(Touch t) {
-  switch (t) {
-    case Touch::None: return "none";
-    case Touch::HandsOnThighs: return "hands_on_thighs";
-    case Touch::ElbowsOnWaist: return "elbows_on_waist";
-  }
+namespace {
+
+// An enum's names, both ways.
+template <typename E, size_t N>
+using NameTable = std::array<std::pair<E, std::string_view>, N>;
+
+template <typename E, size_t N>
+std::string_view name_in(const NameTable<E, N>& table, E value) {
+  for (const auto& [v, name] : table)
+    if (v == value) return name;
   return "?";
 }
 
-std::optional<Touch> parse_touch(std::string_view text) {
-  for (Touch t : {Touch::None, Touch::HandsOnThighs, Touch::ElbowsOnWaist})
-    if (text == touch_name(t)) return t;
+template <typename E, size_t N>
+std::optional<E> value_in(const NameTable<E, N>& table, std::string_view text) {
+  for (const auto& [v, name] : table)
+    if (name == text) return v;
   return std::nullopt;
 }
 
-std::string_view hair_name(Hair h) {
-  switch (h) {
-    case Hair::None: return "none";
-    case Hair::Ponytail: return "ponytail";
-    case Hair::Pigtails: return "pigtails";
-  }
-  return "?";
-}
+constexpr NameTable<Touch, 3> kTouchNames{{
+    {Touch::None, "none"}, {Touch::HandsOnThighs, "hands_on_thighs"}, {Touch::ElbowsOnWaist, "elbows_on_waist"}}};
+constexpr NameTable<Hair, 3> kHairNames{{{Hair::None, "none"}, {Hair::Ponytail, "ponytail"}, {Hair::Pigtails, "pigtails"}}};
 
-std::optional<Hair> parse_hair(std::string_view text) {
-  for (Hair h : {Hair::None, Hair::Ponytail, Hair::Pigtails})
-    if (text == hair_name(h)) return h;
-  return std::nullopt;
-}
+}  // namespace
+
+std::string_view touch_name(Touch t) { return name_in(kTouchNames, t); }
+std::optional<Touch> parse_touch(std::string_view text) { return value_in(kTouchNames, text); }
+std::string_view hair_name(Hair h) { return name_in(kHairNames, h); }
+std::optional<Hair> parse_hair(std::string_view text) { return value_in(kHairNames, text); }
 
 std::string_view limb_name(Limb l) {
   switch (l) {
