@@ -188,19 +188,21 @@ constexpr float kMinHangingArmSpan = 0.25f;
 
 // The component that merged into the part arm component `arm` split off from, within
 // kContactReach below the split, whose last section lies nearest under the arm's first
-// (within kContactOffset); kNone for an arm born free or without such a piece.
+// (within kContactOffset); kNone for an arm without such a piece. In a sweep with splits,
+// also for an arm born free: a hole right above the contact can take the arm's sections
+// there, and the arm is born again above it rather than split off.
 uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   const auto& comps = run.sweep.components;
   const SweepComponent& a = comps[arm];
-  if (a.split_from == kNone) return kNone;
+  if (a.split_from == kNone && !run.sweep_options.splits) return kNone;
   const auto reach = static_cast<uint32_t>(std::ceil(kContactReach * run.stature / run.spacing.step));
-  const uint32_t touched = run.sweep.owner(a.split_from, a.birth_plane);
+  const uint32_t touched = a.split_from == kNone ? kNone : run.sweep.owner(a.split_from, a.birth_plane);
   uint32_t best = kNone;
   float best_offset = kContactOffset * run.stature;
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& p = comps[c];
     if (c == arm || p.merge_plane == kNone || p.merge_plane > a.birth_plane || p.merge_plane + reach < a.birth_plane ||
-        p.merge_plane == p.birth_plane || run.sweep.owner(c, a.birth_plane) != touched)
+        p.merge_plane == p.birth_plane || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched))
       continue;
     run.for_family(p.merge_plane - 1, c, [&](const Region& r) {
       const float offset = (r.centroid - a.birth_centroid).norm();
@@ -531,18 +533,18 @@ bool same_piece(const SweepComponent& a, const SweepComponent& b) {
 // arm (hand on a thigh) or only its piece below the contact (elbow on the waist: the armpit
 // read at the elbow), and the legs join at the contact (the crotch read there, or too low to
 // be one). The planes are swept again with splits (SweepOptions::splits), and that reading
-// is returned, with run.sweep left as its own, where it reads the legs and finds what the
-// first did not: the legs parting above a contact (the crotch higher, or the first read
-// none), or on a side a new arm that hangs (kMinHangingArmSpan) and takes in the first's
-// arm there, if any; where the first read the legs, neither side's arms may contradict
-// it (the same arm or none in both, or such a new arm). Also where it finds the legs
-// parting above a contact only to meet inside a skirt (a garment verdict). Otherwise
-// nullopt, and run.sweep as it was.
+// is returned, with run.sweep and its options left as its own, where it reads the legs and
+// finds what the first did not: the legs parting above a contact (the crotch higher, or
+// the first read none), or on a side a new arm that hangs (kMinHangingArmSpan) and takes
+// in the first's arm there, if any; where the first read the legs, neither side's arms may
+// contradict it (the same arm or none in both, or such a new arm). Also where it finds the
+// legs parting above a contact only to meet inside a skirt (a garment verdict). Otherwise
+// nullopt, and run.sweep and its options as they were.
 std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const VerticalReading& plain,
                                                    const SegmentationOptions& opt) {
-  SweepOptions with_splits = run.sweep_options;
-  with_splits.splits = true;
-  Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, with_splits));
+  const SweepOptions plain_options = run.sweep_options;
+  run.sweep_options.splits = true;
+  Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, run.sweep_options));
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
   const auto min_span = static_cast<uint32_t>(std::ceil(kMinHangingArmSpan * run.stature / run.spacing.step));
@@ -574,6 +576,7 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
   const bool hem = plain.crotch_ok() && !split.crotch_ok() && split.garment_possible && split.thigh != kNone;
   if ((explains && more) || hem) return split;
   run.sweep = std::move(first);
+  run.sweep_options = plain_options;
   return std::nullopt;
 }
 
@@ -595,8 +598,9 @@ struct Contact {
     Contact c;
     c.z0 = run.spacing.value(k0), c.z1 = run.spacing.value(k1);
     c.arm0 = run.family_section(k0, piece), c.arm1 = run.family_section(k1, a);
-    c.touched0 = run.family_section(k0, run.sweep.owner(piece, below.merge_plane));
-    c.touched1 = run.family_section(k1, run.sweep.owner(above.split_from, k1));
+    const uint32_t touched = run.sweep.owner(piece, below.merge_plane);
+    c.touched0 = run.family_section(k0, touched);
+    c.touched1 = run.family_section(k1, run.sweep.owner(touched, k1));
     c.arm = static_cast<uint8_t>(arm_part(side));
     c.leg = static_cast<uint8_t>(leg_part(side));
     return c;

@@ -783,6 +783,25 @@ TEST(Synthetic, ArmsTouchingTheBodyAreReadFromWhereTheyPart) {
         EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + (clean ? 0.003f : 0.006f));
         EXPECT_GE(label_agreement(body, r), clean ? 0.95 : 0.94);
       }
+  // Every artefact at once (but duplicated vertices): where a hole right above the elbow's
+  // contact takes the upper arm's sections, the arm is born again above it, not split off,
+  // and in the sweep with splits it takes the forearm below the contact too (seeds 11 and
+  // 12: a shoulder 15-19 % of stature off before; elbows on the waist, seeds 1-12: 2.16 ->
+  // 1.93 %).
+  Artefacts every = Artefacts::all();
+  every.duplicate_vertices = false;
+  for (uint64_t seed : {11u, 12u}) {
+    SCOPED_TRACE("elbows_on_waist, every artefact, seed " + std::to_string(seed));
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    gen.artefacts = every;
+    const SyntheticBody body =
+        generate_body(random_body_params(seed, {.pose = Pose::Down, .touch = Touch::ElbowsOnWaist}), gen);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    // Measured 2026-12-24: at most 4.6 % (seed 12's shoulders, under every artefact).
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftWrist, Joint::RightWrist})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.06f * r.frame.stature) << joint_name(j);
+  }
 }
 
 TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
