@@ -332,7 +332,8 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   }
   // Arms: long-lived components that join the trunk above the crotch, born off the mirror
   // plane (an arm hangs beside the body; a ponytail or a braid down the back hangs behind
-  // it). An arm that split off above a contact lives from its piece below the contact on
+  // it), reaching kMinArmReach times the cosine of their slant below the armpit. An arm
+  // that split off above a contact lives from its piece below the contact on
   // (piece_below_contact), but must persist itself (a hole near the armpit splits off
   // crumbs of a plane or two). Per side, of those that do not hang from above another's
   // top (a pigtail beside the head hangs above the armpit), the one that joins last (its
