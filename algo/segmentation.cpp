@@ -188,7 +188,8 @@ constexpr float kMinHangingArmSpan = 0.25f;
 
 // The component that merged into the part arm component `arm` split off from, within
 // kContactReach below the split, whose last section lies nearest under the arm's first
-// (within kContactOffset); kNone for an arm without such a piece. In a sweep with splits,
+// (within kContactOffset) and that lived two planes or more (not a crumb of the contact
+// torn off by a hole); kNone for an arm without such a piece. In a sweep with splits,
 // also for an arm born free: a hole right above the contact can take the arm's sections
 // there, and the arm is born again above it rather than split off.
 uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
@@ -202,7 +203,7 @@ uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& p = comps[c];
     if (c == arm || p.merge_plane == kNone || p.merge_plane > a.birth_plane || p.merge_plane + reach < a.birth_plane ||
-        p.merge_plane == p.birth_plane || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched))
+        p.merge_plane < p.birth_plane + 2 || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched))
       continue;
     run.for_family(p.merge_plane - 1, c, [&](const Region& r) {
       const float offset = (r.centroid - a.birth_centroid).norm();

@@ -786,11 +786,11 @@ TEST(Synthetic, ArmsTouchingTheBodyAreReadFromWhereTheyPart) {
   // Every artefact at once (but duplicated vertices): where a hole right above the elbow's
   // contact takes the upper arm's sections, the arm is born again above it, not split off,
   // and in the sweep with splits it takes the forearm below the contact too (seeds 11 and
-  // 12: a shoulder 15-19 % of stature off before; elbows on the waist, seeds 1-12: 2.16 ->
-  // 1.93 %).
+  // 12: a shoulder 15-19 % of stature off before), not a crumb of the contact that lived
+  // one plane (seed 9: 16.7 %). Elbows on the waist, seeds 1-12: 2.16 -> 1.81 %.
   Artefacts every = Artefacts::all();
   every.duplicate_vertices = false;
-  for (uint64_t seed : {11u, 12u}) {
+  for (uint64_t seed : {9u, 11u, 12u}) {
     SCOPED_TRACE("elbows_on_waist, every artefact, seed " + std::to_string(seed));
     GenOptions gen;
     gen.target_triangles = 30000;
