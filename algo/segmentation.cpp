@@ -644,7 +644,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       seg.warnings.push_back("the legs touch below the crotch (knees or thighs together): the crotch was read where "
                              "they part above the contact; check preview.svg");
     for (int side : {kLeft, kRight})
-      if (touching->arm[side] != kNone && run.sweep.components[touching->arm[side]].split_from != kNone) {
+      if (touching->hand[side] != kNone ||
+          (touching->arm[side] != kNone && run.sweep.components[touching->arm[side]].split_from != kNone)) {
         seg.warnings.push_back("an arm touches the body below its armpit (a hand on a thigh, an elbow on the "
                                "waist?): it was read from where it parts from the body; check preview.svg");
         break;

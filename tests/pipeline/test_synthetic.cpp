@@ -798,6 +798,7 @@ TEST(Synthetic, ArmsTouchingTheBodyAreReadFromWhereTheyPart) {
     const SyntheticBody body =
         generate_body(random_body_params(seed, {.pose = Pose::Down, .touch = Touch::ElbowsOnWaist}), gen);
     const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_TRUE(warned(r, "touches the body"));
     // Measured 2026-12-24: at most 4.6 % (seed 12's shoulders, under every artefact).
     for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftWrist, Joint::RightWrist})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.06f * r.frame.stature) << joint_name(j);
