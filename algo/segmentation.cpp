@@ -37,6 +37,10 @@ struct SweepRun {
     float k = std::round((value - spacing.first) / spacing.step);
     return static_cast<uint32_t>(std::clamp(k, 0.0f, static_cast<float>(spacing.count - 1)));
   }
+  // Planes (rounded up) over `fraction` of the stature.
+  uint32_t planes_over(float fraction) const {
+    return static_cast<uint32_t>(std::ceil(fraction * stature / spacing.step));
+  }
   uint32_t lifetime(uint32_t c) const {
     const SweepComponent& comp = sweep.components[c];
     return (comp.merge_plane == kNone ? spacing.count : comp.merge_plane) - comp.birth_plane;
@@ -125,6 +129,8 @@ struct VerticalReading {
   // For legs pressed together below the crotch (SweepOptions::splits): the thigh that
   // parted from the other leg above the contact; the crotch is where it meets it again.
   uint32_t thigh = kNone;
+  // upper_arm_degrees of each arm found.
+  std::optional<float> slant[2];
   // Why the legs were not found (empty when they were), and whether a garment hiding the
   // crotch could explain it: one section at the floor, or legs merging far too low.
   std::string problem;
@@ -196,7 +202,7 @@ uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   const auto& comps = run.sweep.components;
   const SweepComponent& a = comps[arm];
   if (a.split_from == kNone && !run.sweep_options.splits) return kNone;
-  const auto reach = static_cast<uint32_t>(std::ceil(kContactReach * run.stature / run.spacing.step));
+  const uint32_t reach = run.planes_over(kContactReach);
   const uint32_t touched = a.split_from == kNone ? kNone : run.sweep.owner(a.split_from, a.birth_plane);
   uint32_t best = kNone;
   float best_offset = kContactOffset * run.stature;
@@ -259,7 +265,7 @@ constexpr float kMinThighAreaRatio = 0.4f;
 uint32_t thigh_above_contact(const SweepRun& run, uint32_t a, uint32_t join) {
   if (join == kNone) return kNone;
   const auto& comps = run.sweep.components;
-  const auto reach = static_cast<uint32_t>(std::ceil(kThighReach * run.stature / run.spacing.step));
+  const uint32_t reach = run.planes_over(kThighReach);
   uint32_t best = kNone;
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& t = comps[c];
@@ -324,8 +330,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   }
   // Legs that meet as two loops inside a third (a skirt or coat hanging around them) have
   // not met at the crotch but at the garment's hem.
-  const auto hem_reach = static_cast<uint32_t>(std::ceil(kThighReach * run.stature / run.spacing.step));
-  if (legs_enclosed(run, r.crotch_plane, a, r.thigh == kNone ? b : r.thigh, hem_reach)) {
+  if (legs_enclosed(run, r.crotch_plane, a, r.thigh == kNone ? b : r.thigh, run.planes_over(kThighReach))) {
     r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
                 " % of the stature inside an enclosing shell";
     r.garment_possible = true;
@@ -341,6 +346,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   // fingers joined it before).
   struct Candidate {
     uint32_t arm, piece, lowest;
+    std::optional<float> slant;
   };
   std::vector<Candidate> candidates[2];
   const uint32_t arm_planes = std::max<uint32_t>(persistent, planes_for(opt.min_arm_length));
@@ -355,7 +361,8 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     const std::optional<float> slant = upper_arm_degrees(run, c);
     const float reach = static_cast<float>(comp.merge_plane - lowest) * run.spacing.step;
     if (slant && reach < kMinArmReach * run.stature * std::cos(*slant * std::numbers::pi_v<float> / 180.0f)) continue;
-    if (comp.merge_plane - lowest >= arm_planes) candidates[side_of(comp.birth_centroid.x())].push_back({c, piece, lowest});
+    if (comp.merge_plane - lowest >= arm_planes)
+      candidates[side_of(comp.birth_centroid.x())].push_back({c, piece, lowest, slant});
   }
   for (int side : {kLeft, kRight})
     for (const Candidate& c : candidates[side]) {
@@ -363,7 +370,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
         return comps[o.arm].merge_plane < c.lowest;
       });
       if (!hangs_above && (r.arm[side] == kNone || comps[c.arm].merge_plane > comps[r.arm[side]].merge_plane))
-        r.arm[side] = c.arm, r.hand[side] = c.piece;
+        r.arm[side] = c.arm, r.hand[side] = c.piece, r.slant[side] = c.slant;
     }
   return r;
 }
@@ -549,7 +556,7 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
   Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, run.sweep_options));
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
-  const auto min_span = static_cast<uint32_t>(std::ceil(kMinHangingArmSpan * run.stature / run.spacing.step));
+  const uint32_t min_span = run.planes_over(kMinHangingArmSpan);
   bool explains = split.crotch_ok();
   bool more = split.thigh != kNone && (!plain.crotch_ok() || split.crotch_plane > plain.crotch_plane);
   for (int side : {kLeft, kRight}) {
@@ -583,7 +590,7 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
 }
 
 // The planes over which an arm's piece below a contact and the part it touches share one
-// region (read_touching_arms), which the regions give whole to the touched part. There each
+// region (read_touching_limbs), which the regions give whole to the touched part. There each
 // vertex goes to the surface it lies nearer to, each taken as a round section of its own
 // area round its centroid, interpolated between the planes just below and just above.
 struct Contact {
@@ -698,7 +705,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   std::optional<float> slant[2];
   for (int side : {kLeft, kRight})
     if (sliced[side]) {
-      slant[side] = upper_arm_degrees(run, reading.arm[side]);
+      slant[side] = reading.slant[side];
       if (slant[side]) seg.arm_degrees[side] = *slant[side];
     }
   const bool mirrored =
