@@ -29,6 +29,7 @@ struct GenArgs {
   float traits = 0.3f;
   std::string touch = "none";
   bool knees_together = false;
+  float thigh_contact = 0.0f;
   std::string hair = "none";
   bool quiet = false;
 };
@@ -43,6 +44,7 @@ ArchiveOptions archive_options(const GenArgs& a) {
   o.body.trait_probability = a.traits;
   o.body.touch = *parse_touch(a.touch);  // validated by CLI11
   o.body.knees_together = a.knees_together;
+  o.body.thigh_contact = a.thigh_contact;
   o.body.hair = *parse_hair(a.hair);  // validated by CLI11
   o.gen.target_triangles = a.tris;
   o.gen.artefacts = parse_artefacts(a.artefacts);
@@ -110,6 +112,11 @@ void add_gen_command(CLI::App& app) {
       ->check(CLI::IsMember({"none", "hands_on_thighs", "elbows_on_waist"}))
       ->capture_default_str();
   cmd->add_flag("--knees-together", args->knees_together, "every body's knees pressed together (a pad of flesh joins them)");
+  cmd->add_option("--thigh-contact", args->thigh_contact,
+                  "every body's inner thighs pressed together from the knees up over this fraction of the thigh "
+                  "(0 apart, 1 into the crotch)")
+      ->check(CLI::Range(0.0f, 1.0f))
+      ->capture_default_str();
   cmd->add_option("--hair", args->hair, "hair hanging from the back of every head: none, ponytail, pigtails")
       ->check(CLI::IsMember({"none", "ponytail", "pigtails"}))
       ->capture_default_str();

@@ -87,6 +87,7 @@ class Builder {
     solve_legs(m);
     solve_arms(m);
     if (P.knees_together) add_knee_pad();
+    if (P.thigh_contact > 0.0f) add_thigh_pads();
     if (P.hair != Hair::None) add_hair();
     place_on_floor(m);
     return m;
@@ -390,6 +391,24 @@ class Builder {
     Primitive pad = Primitive::capsule(Part::Torso, kLegL, legs[0].mid, legs[1].mid, 0.02f * H, 0.02f * H);
     pad.names_part = false;
     add(pad);
+  }
+
+  // BodyParams::thigh_contact: horizontal pads from axis to axis at matching fractions of
+  // the two thighs, from the knees up, each 0.7 of the thighs' radii there and at most a
+  // third of the knee's radius apart, in the legs' blend group, which smooths them into
+  // one web of flesh.
+  void add_thigh_pads() {
+    const Primitive& l = legs[0].prims[0];  // the thighs: root (hip) a, knee b
+    const Primitive& r = legs[1].prims[0];
+    const float reach = P.thigh_contact * (l.a - l.b).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(reach / (0.35f * std::min(l.rb, r.rb)))));
+    for (int i = 0; i <= steps; ++i) {
+      const float s = P.thigh_contact * static_cast<float>(i) / static_cast<float>(steps);  // 0 at the knee
+      Primitive pad = Primitive::capsule(Part::Torso, kLegL, l.b + s * (l.a - l.b), r.b + s * (r.a - r.b),
+                                         0.7f * (l.rb + s * (l.ra - l.rb)), 0.7f * (r.rb + s * (r.ra - r.rb)));
+      pad.names_part = false;
+      add(pad);
+    }
   }
 
   // BodyParams::touch: from the middle of the hand to the thigh's axis at its height, or

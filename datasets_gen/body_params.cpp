@@ -83,7 +83,7 @@ struct Range {
 };
 
 // Accepted ranges: the documented ones, a little wider.
-constexpr std::array<Range, 24> kRanges{{
+constexpr std::array<Range, 25> kRanges{{
     {"stature", &BodyParams::stature, 0.5f, 2.5f},
     {"head", &BodyParams::head, 0.08f, 0.34f},
     {"neck", &BodyParams::neck, 0.01f, 0.08f},
@@ -108,6 +108,7 @@ constexpr std::array<Range, 24> kRanges{{
     {"asymmetry_thickness", &BodyParams::asymmetry_thickness, 0.9f, 1.15f},
     {"min_gap", &BodyParams::min_gap, 0.001f, 0.03f},
     {"hair_length", &BodyParams::hair_length, 0.05f, 0.3f},
+    {"thigh_contact", &BodyParams::thigh_contact, 0.0f, 1.0f},
 }};
 
 }  // namespace
@@ -231,6 +232,7 @@ BodyParams random_body_params(uint64_t seed, const RandomBodyOptions& options) {
     if (acceptable(p, options.mesh_cell)) {
       if (pose == Pose::Down) p.touch = options.touch;
       p.knees_together = options.knees_together;
+      p.thigh_contact = options.thigh_contact;
       p.hair = options.hair;
       return p;
     }

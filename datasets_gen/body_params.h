@@ -77,6 +77,11 @@ struct BodyParams {
   // knee (a capsule 0.02 of the stature in radius) that names no part. Any pose; never
   // drawn (RandomBodyOptions::knees_together sets it).
   bool knees_together = false;
+  // The inner thighs pressed together from the knees up, over this fraction of the thigh's
+  // length (0 apart, 1 up into the crotch): heavier bodies stand so. Pads of flesh from one
+  // thigh's axis to the other's, 0.7 of the thigh's radius thick, that name no part. Any
+  // pose; never drawn (RandomBodyOptions::thigh_contact sets it).
+  float thigh_contact = 0.0f;
   Hair hair = Hair::None;     // never drawn (RandomBodyOptions::hair sets it)
   float hair_length = 0.1f;   // / stature, 0.05 .. 0.3: how far the hair hangs
   float elbow_bend = 0.0f;  // degrees, forearm bent forward; 0 .. 30 is "mild".
@@ -122,6 +127,7 @@ struct RandomBodyOptions {
   // the draw: the same seed gives the same body, touching or not.
   Touch touch = Touch::None;
   bool knees_together = false;
+  float thigh_contact = 0.0f;  // given to every body, like knees_together
   Hair hair = Hair::None;  // given to every body, like knees_together
 };
 

@@ -188,6 +188,38 @@ TEST(SyntheticBody, KneesTogetherShareOneSectionAtTheKnees) {
   }
 }
 
+// BodyParams::thigh_contact: the thighs share one section from the knees up over that
+// fraction of the thigh, and part above it. Counted against the same body with its thighs
+// apart (hanging hands may cross the planes too): one loop fewer where they touch.
+TEST(SyntheticBody, ThighContactJoinsTheThighsFromTheKneesUp) {
+  for (uint64_t seed : {50, 51, 52}) {
+    RandomBodyOptions o;
+    o.pose = Pose::A;
+    const BodyParams apart = random_body_params(seed, o);
+    o.thigh_contact = 1.0f;
+    const BodyParams pressed = random_body_params(seed, o);
+    o.thigh_contact = 0.3f;
+    const BodyParams low = random_body_params(seed, o);
+    EXPECT_EQ(pressed.thigh_contact, 1.0f);
+    GenOptions g;
+    g.target_triangles = 30000;
+    const SyntheticBody a = generate_body(apart, g), p = generate_body(pressed, g), l = generate_body(low, g);
+    // From the knee (0) to the crotch, 0.05 of the stature below the hips (1).
+    const float knee = a.joints[Joint::LeftKnee].y(), crotch = a.joints[Joint::LeftHip].y() - 0.05f * stature(a);
+    const auto loops = [&](const SyntheticBody& b, float t) {
+      return test::slice_loops(b.mesh, Vec3::UnitY(), knee + t * (crotch - knee));
+    };
+    for (float t : {0.1f, 0.5f, 0.75f}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " at " + std::to_string(t));
+      EXPECT_EQ(loops(p, t) + 1, loops(a, t));
+      if (t != 0.5f) {  // 0.3 of the thigh: touching low, apart high
+        EXPECT_EQ(loops(l, t) + (t < 0.5f ? 1 : 0), loops(a, t));
+      }
+    }
+    for (uint8_t part : p.vertex_part) EXPECT_LT(part, kPartCount);
+  }
+}
+
 // BodyParams::hair: the surface 0.08 of the stature below the head joint reaches 0.015 of
 // the stature or more farther back than the bald body's (its neck), and is torso.
 TEST(SyntheticBody, HairHangsBehindTheNeck) {
