@@ -15,7 +15,7 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr size_t kMaxGroups = 16;
 constexpr size_t kMaxNodes = 16;
-constexpr size_t kMaxGroupSize = 32;
+constexpr size_t kMaxGroupSize = 48;
 
 // Quadratic smooth minimum; exactly min(x, y) when |x - y| >= k (also for infinities).
 float smooth_min(float x, float y, float k) {
@@ -132,7 +132,7 @@ BodyField::BodyField(BodyShape shape) : shape_(std::move(shape)) {
     ++group_begin_[p.group + 1];
   }
   for (size_t g = 0; g < groups; ++g) {
-    if (group_begin_[g + 1] > kMaxGroupSize) throw InputError("body shape", "more than 32 primitives in a group");
+    if (group_begin_[g + 1] > kMaxGroupSize) throw InputError("body shape", "more than 48 primitives in a group");
     if (!(shape_.group_k[g] > 0.0f)) throw InputError("body shape", "group blend radius must be positive");
     group_begin_[g + 1] += group_begin_[g];
   }

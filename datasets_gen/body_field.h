@@ -78,7 +78,7 @@ struct BodyShape {
 class BodyField : public ScalarField {
  public:
   // Sorts primitives by group. Throws InputError for an empty shape, a blend tree that is
-  // not a tree, or more than 16 groups / 16 nodes / 32 primitives in a group.
+  // not a tree, or more than 16 groups / 16 nodes / 48 primitives in a group.
   explicit BodyField(BodyShape shape);
 
   Aabb bounds() const override { return bounds_; }

@@ -394,14 +394,14 @@ class Builder {
   }
 
   // BodyParams::thigh_contact: horizontal pads from axis to axis at matching fractions of
-  // the two thighs, from the knees up, each 0.7 of the thighs' radii there and at most a
-  // third of the knee's radius apart, in the legs' blend group, which smooths them into
-  // one web of flesh.
+  // the two thighs, from the knees up, each 0.7 of the thighs' radii there and at most half
+  // the knee's radius apart, in the legs' blend group, which smooths them into one web of
+  // flesh.
   void add_thigh_pads() {
     const Primitive& l = legs[0].prims[0];  // the thighs: root (hip) a, knee b
     const Primitive& r = legs[1].prims[0];
     const float reach = P.thigh_contact * (l.a - l.b).norm();
-    const int steps = std::max(1, static_cast<int>(std::ceil(reach / (0.35f * std::min(l.rb, r.rb)))));
+    const int steps = std::max(1, static_cast<int>(std::ceil(reach / (0.5f * std::min(l.rb, r.rb)))));
     for (int i = 0; i <= steps; ++i) {
       const float s = P.thigh_contact * static_cast<float>(i) / static_cast<float>(steps);  // 0 at the knee
       Primitive pad = Primitive::capsule(Part::Torso, kLegL, l.b + s * (l.a - l.b), r.b + s * (r.a - r.b),
