@@ -6,10 +6,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <utility>
 
 namespace bodyskel {
@@ -82,6 +84,13 @@ struct SweepRun {
     for_family(k, family, [&](const Region& r) { torn = torn || planes[k].loops[r.loops[0]].gap_closed; });
     return torn;
   }
+  // Whether the component owning c on plane k split off (SweepOptions::splits) the one
+  // owning `from` on the plane where it was born.
+  bool split_off(uint32_t c, uint32_t k, uint32_t from) const {
+    const SweepComponent& comp = sweep.components[sweep.owner(c, k)];
+    return comp.split_from != kNone &&
+           sweep.owner(comp.split_from, comp.birth_plane) == sweep.owner(from, comp.birth_plane);
+  }
   // The component c ends up in on the last plane, through the ones it split off from.
   uint32_t last_owner(uint32_t c) const {
     c = sweep.owner(c, spacing.count - 1);
@@ -126,9 +135,10 @@ struct VerticalReading {
   // For an arm that split off a leg or the trunk above a contact (SweepOptions::splits):
   // the piece of it below the contact (hand, forearm), which merged into that part there.
   uint32_t hand[2] = {kNone, kNone};
-  // For legs pressed together below the crotch (SweepOptions::splits): the thigh that
-  // parted from the other leg above the contact; the crotch is where it meets it again.
-  uint32_t thigh = kNone;
+  // Legs joined below the crotch (knees or thighs pressed together) whose sections over the
+  // join stay two thighs, pressed or parted again (crotch_over_pressed_thighs): the crotch
+  // is where they stop.
+  bool thighs_pressed = false;
   // upper_arm_degrees of each arm found.
   std::optional<float> slant[2];
   // Why the legs were not found (empty when they were), and whether a garment hiding the
@@ -138,42 +148,19 @@ struct VerticalReading {
   bool crotch_ok() const { return problem.empty(); }
 };
 
-// True when, on plane k where legs a and b first share a component or on one of the
-// `above` planes over it, their region is an outer loop around at least two loops of a
-// leg's size (half the smaller leg's cross-section on the plane below k): a skirt or coat
-// hanging around the legs, not the crotch. Planes above: knees pressed together join the
-// legs below a skirt's hem.
-bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
-  if (k == 0 || k == kNone) return false;
-  const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
-                                         run.family_area(k - 1, run.sweep.owner(b, k - 1)));
-  bool enclosed = false;
-  for (uint32_t q = k; q <= std::min(k + above, run.spacing.count - 1) && !enclosed; ++q) {
-    const PlaneSection& plane = run.planes[q];
-    run.for_family(q, run.sweep.owner(a, q), [&](const Region& region) {
-      const Loop& outer = plane.loops[region.loops[0]];
-      int inside = 0;
-      for (size_t i = 1; i < region.loops.size(); ++i) {
-        const Loop& loop = plane.loops[region.loops[i]];
-        inside += loop.area > leg_area && point_in_polygon(outer.points, loop.centroid);
-      }
-      enclosed = enclosed || inside >= 2;
-    });
-  }
-  return enclosed;
-}
-
 // The crotch plane for legs a and b that join at plane `join`. A hole at the crotch tears
 // the sections through it into arcs that the gap closing may join across the hole (legs
 // already merged) or close on themselves (still apart): the hole hides which, and the
 // sweep joins the legs at the bottom of the torn planes, up to a hole's radius below the
 // crotch. The crotch is then read at the middle of the torn planes around the join (at
-// most `reach` planes either side). Without torn sections there, the join itself.
-uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t reach) {
+// most `reach` planes either side; none below it where `thighs_below`, the sections up to
+// `join` read as two thighs). Without torn sections there, the join itself.
+uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t reach,
+                            bool thighs_below) {
   if (join == kNone || !run.family_torn(join, run.sweep.owner(a, join))) return join;
   uint32_t lo = join, hi = join;
   while (hi + 1 < run.spacing.count && hi - join < reach && run.family_torn(hi + 1, run.sweep.owner(a, hi + 1))) ++hi;
-  while (lo > 0 && join - lo < reach &&
+  while (!thighs_below && lo > 0 && join - lo < reach &&
          (run.family_torn(lo - 1, run.sweep.owner(a, lo - 1)) || run.family_torn(lo - 1, run.sweep.owner(b, lo - 1))))
     --lo;
   return (lo + hi + 1) / 2;
@@ -248,43 +235,192 @@ std::optional<float> upper_arm_degrees(const SweepRun& run, uint32_t c) {
 // axilla to fingertips, a ponytail or pigtail 0.1 (and the slices see it hang straight).
 constexpr float kMinArmReach = 0.18f;
 
-// How far above the plane where the legs join (fraction of stature) a thigh may part from
-// the other leg again (the contact of two knees or thighs is a few percent high), and the
-// least area of its first section against the other leg's there (a thigh parts from a
-// thigh; a hand resting on a thigh has a fifth of its section).
+// How far above the plane where the legs join (fraction of stature) a contact of the knees
+// reaches: its own dip between the thighs, a skirt's hem just above it. And the least area
+// of the sections on one side of the legs' midpoint against the other's for a plane to show
+// the thighs parted (a hand resting on a thigh has a fifth of its section).
 constexpr float kThighReach = 0.1f;
 constexpr float kMinThighAreaRatio = 0.4f;
 
-// The component that split off (SweepOptions::splits) the legs' joined component within
-// kThighReach above `join` (where leg `a` met the other), on the other side of the mirror
-// plane from the section it left, as large as a thigh, neither section torn (a hole tears
-// one section into arcs, which is no parting), and that lives two planes or more before it
-// merges back into the legs: the thigh that parted above a contact of the knees or thighs.
-// Two planes, not min_persistence: thighs touching halfway up part again just below the
-// crotch. The longest lived; kNone if none.
-uint32_t thigh_above_contact(const SweepRun& run, uint32_t a, uint32_t join) {
-  if (join == kNone) return kNone;
-  const auto& comps = run.sweep.components;
-  const uint32_t reach = run.planes_over(kThighReach);
-  uint32_t best = kNone;
-  for (uint32_t c = 0; c < comps.size(); ++c) {
-    const SweepComponent& t = comps[c];
-    if (t.split_from == kNone || t.birth_plane <= join || t.birth_plane > join + reach || t.merge_plane == kNone ||
-        t.merge_plane - t.birth_plane < 2)
-      continue;
-    const uint32_t legs = run.sweep.owner(a, t.birth_plane);
-    if (run.sweep.owner(t.split_from, t.birth_plane) != legs ||
-        run.sweep.owner(c, t.merge_plane) != run.sweep.owner(a, t.merge_plane) ||
-        run.family_torn(t.birth_plane, legs) || run.family_torn(t.birth_plane, c))
-      continue;
-    const SweepRun::RoundSection other = run.family_section(t.birth_plane, legs);
-    const SweepRun::RoundSection own = run.family_section(t.birth_plane, c);
-    if (side_of(other.centre.x()) == side_of(t.birth_centroid.x()) ||
-        own.radius * own.radius < kMinThighAreaRatio * other.radius * other.radius)
-      continue;
-    if (best == kNone || t.merge_plane - t.birth_plane > comps[best].merge_plane - comps[best].birth_plane) best = c;
+// Thighs pressed together up to the crotch never part: the legs join at the knees, and above
+// them their section is two lobes, its front and back dipping between them (pressed_dip),
+// up into the crotch, where the groove deepens again as the thighs curve apart below it.
+// The pelvis over an ordinary crotch dips too, as the thighs' tops blend into it, but ever
+// less from the crotch up (measured 2026-12-24: a dip of 3 / 1000 of the stature or more on
+// 4-10 planes over the crotch on 12 generated bodies with noise and on the seven real
+// models, 12-13 planes on thick-thighed cartoons of the seed-9001 archive). So the legs are
+// pressed thighs where the sections over their join dip by kPressedDip or more (or are
+// parted: the joined legs' sections lie on both sides of their midpoint) for
+// kMinPressedRun or more, and the dip deepens again beyond kThighReach (the knees' own
+// dip) by kPressedRise over its shallowest below; the crotch lies just above that deepest
+// dip.
+constexpr float kPressedDip = 0.003f;
+constexpr float kMinPressedRun = 0.12f;
+constexpr float kPressedRise = 0.0005f;
+
+// How far closed polygon `points` dips in front and behind between two lobes, the smaller
+// of the two dips. Lines across it run perpendicular to the segment from one leg's centre l
+// to the other's r; on each, the front is the farthest crossing forward of that
+// segment's direction turned, the back the farthest behind. A lobe's front (back) is the
+// farthest over the lines half to one and a half times the half-distance d from the
+// midpoint; the middle's over those within d / 4 of it, the deepest.
+float pressed_dip(std::span<const Vec2> points, const Vec2& l, const Vec2& r) {
+  const float d = 0.5f * (r - l).norm();
+  if (points.size() < 3 || d <= 0) return 0;
+  const Vec2 u = (r - l) / (2 * d), w(-u.y(), u.x()), m = 0.5f * (l + r);
+  constexpr int kSteps = 8, kLines = 3 * kSteps / 2;  // lines at i d / kSteps, |i| <= kLines
+  constexpr float kLow = std::numeric_limits<float>::lowest(), kHigh = std::numeric_limits<float>::max();
+  std::array<float, 2 * kLines + 1> front, back;
+  front.fill(kLow), back.fill(kHigh);
+  for (size_t e = 0; e < points.size(); ++e) {
+    const Vec2 p = points[e] - m, q = points[(e + 1) % points.size()] - m;
+    const float sp = p.dot(u) * kSteps / d, sq = q.dot(u) * kSteps / d;
+    for (int i = static_cast<int>(std::ceil(std::min(sp, sq))); i <= std::floor(std::max(sp, sq)); ++i) {
+      if (std::abs(i) > kLines || sp == sq) continue;
+      const float t = (static_cast<float>(i) - sp) / (sq - sp), h = (p + t * (q - p)).dot(w);
+      front[i + kLines] = std::max(front[i + kLines], h), back[i + kLines] = std::min(back[i + kLines], h);
+    }
   }
-  return best;
+  float mid_front = kHigh, mid_back = kLow, lobe_front[2] = {kLow, kLow}, lobe_back[2] = {kHigh, kHigh};
+  for (int i = -kLines; i <= kLines; ++i) {
+    const float f = front[i + kLines], b = back[i + kLines];
+    if (f == kLow) continue;
+    if (std::abs(i) <= kSteps / 4) mid_front = std::min(mid_front, f), mid_back = std::max(mid_back, b);
+    if (std::abs(i) >= kSteps / 2)
+      lobe_front[i > 0] = std::max(lobe_front[i > 0], f), lobe_back[i > 0] = std::min(lobe_back[i > 0], b);
+  }
+  if (mid_front == kHigh || lobe_front[0] == kLow || lobe_front[1] == kLow) return 0;
+  return std::min(std::min(lobe_front[0], lobe_front[1]) - mid_front, mid_back - std::max(lobe_back[0], lobe_back[1]));
+}
+
+// An outer loop around one loop of two legs' size that is two thighs pressed together
+// (pressed_dip) is a garment when its area is at least this many times the inner loop's: a
+// skirt hangs off the thighs (its hem about four times their area, measured 2026-12-24), a
+// clothing shell hugs them (about 1.1).
+constexpr float kGarmentAreaRatio = 1.5f;
+
+// True when, on plane k where legs a and b first share a component or on one of the
+// `above` planes over it, their region is an outer loop around at least two loops of a
+// leg's size (half the smaller leg's cross-section on the plane below k), or around one of
+// two legs' size (the whole section below) that it is kGarmentAreaRatio larger than and
+// that dips kPressedDip or more between the legs' centres below k: a skirt or coat hanging
+// around the legs, not the crotch. Planes above: knees or thighs pressed together join the
+// legs below a skirt's hem.
+bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
+  if (k == 0 || k == kNone) return false;
+  const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
+                                         run.family_area(k - 1, run.sweep.owner(b, k - 1)));
+  const Vec2 ca = run.family_section(k - 1, run.sweep.owner(a, k - 1)).centre;
+  const Vec2 cb = run.family_section(k - 1, run.sweep.owner(b, k - 1)).centre;
+  bool enclosed = false;
+  for (uint32_t q = k; q <= std::min(k + above, run.spacing.count - 1) && !enclosed; ++q) {
+    const PlaneSection& plane = run.planes[q];
+    run.for_family(q, run.sweep.owner(a, q), [&](const Region& region) {
+      const Loop& outer = plane.loops[region.loops[0]];
+      int inside = 0;
+      bool pressed = false;
+      for (size_t i = 1; i < region.loops.size(); ++i) {
+        const Loop& loop = plane.loops[region.loops[i]];
+        if (loop.area <= leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
+        ++inside;
+        pressed = pressed || (loop.area >= 4 * leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
+                              pressed_dip(loop.points, ca, cb) >= kPressedDip * run.stature);
+      }
+      enclosed = enclosed || inside >= 2 || pressed;
+    });
+  }
+  return enclosed;
+}
+
+// The run of two-thigh sections over the legs' join (see kPressedDip).
+struct TwoThighs {
+  // The plane above the run's deepest dip beyond kThighReach over the join (a parted
+  // plane's counts as deepest; the highest of equals). kNone where the run is shorter than
+  // kMinPressedRun or reaches the last plane, or that dip is not kPressedRise deeper than
+  // the shallowest below it.
+  uint32_t crotch = kNone;
+  // The first plane over the join that is not two thighs (where a skirt's hem round
+  // pressed thighs stops them, for one); kNone for a join at kNone.
+  uint32_t end = kNone;
+};
+
+// The two-thigh sections over plane `join`, where legs a and b join.
+TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join) {
+  TwoThighs out;
+  if (join == kNone || join == 0) return out;
+  const Vec2 ca = run.family_section(join - 1, run.sweep.owner(a, join - 1)).centre;
+  const Vec2 cb = run.family_section(join - 1, run.sweep.owner(b, join - 1)).centre;
+  const Vec2 u = (cb - ca).normalized(), m = 0.5f * (ca + cb);
+  // Per plane from the join up: a parted plane's is infinite, a torn one's (its section
+  // closed across a gap: a hole, a clothing shell's edge) unknown, for kThighReach at most.
+  constexpr float kTorn = std::numeric_limits<float>::quiet_NaN();
+  const uint32_t max_torn = run.planes_over(kThighReach);
+  uint32_t torn = 0;
+  std::vector<float> dips;
+  for (uint32_t k = join; k < run.spacing.count; ++k) {
+    const Region* largest = nullptr;
+    float side_area[2] = {0, 0};
+    const uint32_t legs = run.sweep.owner(a, k);
+    for (size_t j = 0; j < run.planes[k].regions.size(); ++j) {
+      const uint32_t c = run.sweep.region_component[k][j];
+      if (c == kNone) continue;
+      // In a sweep with splits a thigh that parts is a component split off the legs.
+      if (run.sweep.owner(c, k) != legs && !run.split_off(c, k, a)) continue;
+      const Region& region = run.planes[k].regions[j];
+      if (!largest || region.area > largest->area) largest = &region;
+      side_area[(region.centroid - m).dot(u) > 0] += region.area;
+    }
+    if (!largest) break;
+    const bool parted =
+        std::min(side_area[0], side_area[1]) >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]);
+    const Loop& outline = run.planes[k].loops[largest->loops[0]];
+    const float dip = parted            ? std::numeric_limits<float>::infinity()
+                      : outline.gap_closed ? kTorn
+                                           : pressed_dip(outline.points, ca, cb) / run.stature;
+    torn = std::isnan(dip) ? torn + 1 : 0;
+    if (torn > max_torn || dip < kPressedDip) break;  // (a NaN compares false)
+    dips.push_back(dip);
+  }
+  out.end = join + static_cast<uint32_t>(dips.size());
+  const size_t knees = run.planes_over(kThighReach);
+  if (dips.size() < run.planes_over(kMinPressedRun) || out.end == run.spacing.count || dips.size() <= knees) return out;
+  // Each dip of a whole pressed section the mean of those of its plane and its neighbours:
+  // noise makes a dip jump by a plane.
+  std::vector<float> smooth = dips;
+  for (size_t i = 0; i < dips.size(); ++i) {
+    if (!std::isfinite(dips[i])) continue;
+    float sum = 0;
+    int count = 0;
+    for (size_t q = i == 0 ? 0 : i - 1; q <= std::min(i + 1, dips.size() - 1); ++q)
+      if (std::isfinite(dips[q])) sum += dips[q], ++count;
+    smooth[i] = sum / static_cast<float>(count);
+  }
+  const auto trough_below = [&](size_t end) {
+    float trough = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i < end; ++i)
+      if (!std::isnan(smooth[i])) trough = std::min(trough, smooth[i]);
+    return trough;
+  };
+  // A torn stretch beyond the knees hides what lies in it: a hole at the crotch, which
+  // scans of pressed thighs often have there. Where no plane of the run showed the thighs
+  // parted (those end at the crotch), it is the deepest where the dip just below it has not
+  // faded to the run's shallowest (kPressedRise / 2 over it): the crotch's own dip fades
+  // from the crotch up, pressed thighs' does not.
+  size_t hole = smooth.size();
+  const bool parted = std::any_of(smooth.begin(), smooth.end(), [](float d) { return std::isinf(d); });
+  for (size_t i = std::max<size_t>(knees, 1); i < smooth.size() && hole == smooth.size() && !parted; ++i)
+    if (std::isnan(smooth[i]) && std::isfinite(smooth[i - 1]) &&
+        smooth[i - 1] >= trough_below(i - 1) + 0.5f * kPressedRise)
+      hole = i, smooth[i] = std::numeric_limits<float>::infinity();
+  size_t peak = smooth.size();  // none yet
+  for (size_t i = knees; i < smooth.size(); ++i)
+    if (!std::isnan(smooth[i]) && (peak == smooth.size() || smooth[i] >= smooth[peak])) peak = i;
+  if (hole != smooth.size() && peak == hole) {
+    out.crotch = join + static_cast<uint32_t>(hole);  // crotch_within_hole reads into it
+  } else if (peak != smooth.size() && trough_below(peak) <= smooth[peak] - kPressedRise) {
+    out.crotch = join + static_cast<uint32_t>(peak) + 1;
+  }
+  return out;
 }
 
 VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& opt) {
@@ -316,12 +452,14 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   r.leg[side_of(comps[a].birth_centroid.x())] = a;
   r.leg[side_of(comps[b].birth_centroid.x())] = b;
   r.legs_join_plane = run.join_plane(a, b);
-  r.thigh = thigh_above_contact(run, a, r.legs_join_plane);
-  r.crotch_plane = crotch_within_hole(run, a, b, r.thigh == kNone ? r.legs_join_plane : comps[r.thigh].merge_plane,
-                                      static_cast<uint32_t>(std::ceil(0.5f * opt.sections.max_hole * n)));
-  const float crotch = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
-  if (crotch < opt.min_crotch || crotch > opt.max_crotch) {
-    r.problem = "the legs merge at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
+  const TwoThighs thighs = crotch_over_pressed_thighs(run, a, b, r.legs_join_plane);
+  r.thighs_pressed = thighs.crotch != kNone;
+  r.crotch_plane = crotch_within_hole(run, a, b, r.thighs_pressed ? thighs.crotch : r.legs_join_plane,
+                                      static_cast<uint32_t>(std::ceil(0.5f * opt.sections.max_hole * n)),
+                                      r.thighs_pressed);
+  const float height = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
+  if (height < opt.min_crotch || height > opt.max_crotch) {
+    r.problem = "the legs merge at " + std::to_string(static_cast<int>(std::lround(100 * height))) +
                 " % of the stature, outside the plausible " +
                 std::to_string(static_cast<int>(std::lround(100 * opt.min_crotch))) + "-" +
                 std::to_string(static_cast<int>(std::lround(100 * opt.max_crotch))) + " %";
@@ -329,9 +467,11 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     return r;
   }
   // Legs that meet as two loops inside a third (a skirt or coat hanging around them) have
-  // not met at the crotch but at the garment's hem.
-  if (legs_enclosed(run, r.crotch_plane, a, r.thigh == kNone ? b : r.thigh, run.planes_over(kThighReach))) {
-    r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * crotch))) +
+  // not met at the crotch but at the garment's hem. Pressed thighs go on up to it.
+  const uint32_t hem =
+      r.thighs_pressed || thighs.end == kNone || thighs.end < r.crotch_plane ? 0 : thighs.end - r.crotch_plane;
+  if (legs_enclosed(run, r.crotch_plane, a, b, std::max(run.planes_over(kThighReach), hem))) {
+    r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * height))) +
                 " % of the stature inside an enclosing shell";
     r.garment_possible = true;
     return r;
@@ -536,18 +676,15 @@ bool same_piece(const SweepComponent& a, const SweepComponent& b) {
   return a.birth_plane == b.birth_plane && a.merge_plane == b.merge_plane && a.birth_centroid == b.birth_centroid;
 }
 
-// Limbs that touch the body: an arm below its armpit (a hand resting on a thigh, an elbow on
-// the waist), the legs below the crotch (knees or thighs pressed together). Above the
-// contact the limb's section stays in the touched part's component, so the slices see no
-// arm (hand on a thigh) or only its piece below the contact (elbow on the waist: the armpit
-// read at the elbow), and the legs join at the contact (the crotch read there, or too low to
-// be one). The planes are swept again with splits (SweepOptions::splits), and that reading
-// is returned, with run.sweep and its options left as its own, where it reads the legs and
-// finds what the first did not: the legs parting above a contact (the crotch higher, or
-// the first read none), or on a side a new arm that hangs (kMinHangingArmSpan) and takes
-// in the first's arm there, if any; where the first read the legs, neither side's arms may
-// contradict it (the same arm or none in both, or such a new arm). Also where it finds the
-// legs parting above a contact only to meet inside a skirt (a garment verdict). Otherwise
+// Arms that touch the body below the armpit (a hand resting on a thigh, an elbow on the
+// waist). Above the contact the arm's section stays in the touched part's component, so the
+// slices see no arm (hand on a thigh) or only its piece below the contact (elbow on the
+// waist: the armpit read at the elbow). (Legs that touch below the crotch the first
+// reading's crotch_over_pressed_thighs reads.) The planes are swept again with splits
+// (SweepOptions::splits), and that reading is returned, with run.sweep and its options left
+// as its own, where both read the legs and it finds on a side a new arm that hangs
+// (kMinHangingArmSpan) and takes in the first's arm there, if any, and neither side's arms
+// contradict the first's (the same arm or none in both, or such a new arm). Otherwise
 // nullopt, and run.sweep and its options as they were.
 std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const VerticalReading& plain,
                                                    const SegmentationOptions& opt) {
@@ -557,10 +694,10 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
   const uint32_t min_span = run.planes_over(kMinHangingArmSpan);
-  bool explains = split.crotch_ok();
-  bool more = split.thigh != kNone && (!plain.crotch_ok() || split.crotch_plane > plain.crotch_plane);
+  bool explains = plain.crotch_ok() && split.crotch_ok();
+  bool more = false;
   for (int side : {kLeft, kRight}) {
-    if (!plain.crotch_ok()) break;
+    if (!explains) break;
     const uint32_t was = plain.arm[side], arm = split.arm[side], piece = split.hand[side];
     if (was == kNone && arm == kNone) continue;
     if (was != kNone && arm != kNone && same_piece(first.components[was], comps[arm])) continue;
@@ -579,11 +716,7 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
     explains = explains && touching;
     more = more || touching;
   }
-  // Knees together under a skirt: the first read the crotch at the knees; the thigh that
-  // parts above them meets the other inside the skirt's loop, and that garment verdict
-  // sends the caller to the inner shell.
-  const bool hem = plain.crotch_ok() && !split.crotch_ok() && split.garment_possible && split.thigh != kNone;
-  if ((explains && more) || hem) return split;
+  if (explains && more) return split;
   run.sweep = std::move(first);
   run.sweep_options = plain_options;
   return std::nullopt;
@@ -647,9 +780,6 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
   const auto read_touching = [&] {
     std::optional<VerticalReading> touching = read_touching_limbs(run, reading, opt);
     if (!touching) return;
-    if (touching->thigh != kNone && touching->crotch_ok())
-      seg.warnings.push_back("the legs touch below the crotch (knees or thighs together): the crotch was read where "
-                             "they part above the contact; check preview.svg");
     for (int side : {kLeft, kRight})
       if (touching->hand[side] != kNone ||
           (touching->arm[side] != kNone && run.sweep.components[touching->arm[side]].split_from != kNone)) {
@@ -675,6 +805,9 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       read_touching();
     }
   }
+  if (reading.thighs_pressed && reading.crotch_ok())
+    seg.warnings.push_back("the legs touch below the crotch (knees or thighs pressed together): the crotch was read "
+                           "where their section stops showing two thighs; check preview.svg");
   const uint32_t n = run.spacing.count;
   if (reading.crotch_ok()) {
     seg.crotch_z = run.spacing.value(reading.crotch_plane);
@@ -784,10 +917,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
         continue;
       uint8_t p = static_cast<uint8_t>(Part::Torso);
       for (int side : {kLeft, kRight}) {
-        if (reading.crotch_ok() && k < crotch_plane && owner == run.sweep.owner(reading.leg[side], k))
-          p = static_cast<uint8_t>(leg_part(side));
-        if (reading.thigh != kNone && owner == run.sweep.owner(reading.thigh, k) &&
-            k < comps[reading.thigh].merge_plane && side == side_of(comps[reading.thigh].birth_centroid.x()))
+        // (A thigh parted from the other above a contact split off the legs, in a sweep with
+        // splits; a leg's label above the join is split at the mirror plane below.)
+        if (reading.crotch_ok() && k < crotch_plane &&
+            (owner == run.sweep.owner(reading.leg[side], k) || run.split_off(c, k, reading.leg[side])))
           p = static_cast<uint8_t>(leg_part(side));
         if (seg.arm_method[side] == ArmMethod::Lateral) continue;
         for (uint32_t piece : {reading.arm[side], reading.hand[side]})

@@ -16,12 +16,13 @@
 //
 // An arm that touches the body below its armpit (a hand resting on a thigh, an elbow on
 // the waist) stays in the touched part's component above the contact, and the sweep sees
-// no arm there or only the piece below the contact; knees pressed together join the legs
-// below the crotch. The planes are then swept again letting sections split off
-// (SweepOptions::splits): the arm is read from where it parts from the body, its piece
-// below the contact joins it and the contact's vertices go to the nearer of the two
-// surfaces; the crotch is where the thigh that parted above the knees meets the other
-// again. A warning says so.
+// no arm there or only the piece below the contact. The planes are then swept again
+// letting sections split off (SweepOptions::splits): the arm is read from where it parts
+// from the body, its piece below the contact joins it and the contact's vertices go to the
+// nearer of the two surfaces. Knees or thighs pressed together join the legs below the
+// crotch: above the join their section stays two thighs (two lobes, its front and back
+// dipping between them, or parted again), and the crotch is read where it stops, at the
+// groove's last deepening. A warning names each case.
 //
 // A skirt or long coat hides the crotch (the legs merge far too low, inside the
 // garment's loop): the slices are read again with outer loops dropped (the inner body

@@ -809,12 +809,13 @@ TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
   // Knees pressed together join the legs there: the crotch was read at the knees (hips
   // 20-26 % of stature off) or the legs lost their labels ("no vertices after labelling");
   // measured 2026-12-24 on seeds 1-12 (mixed poses, 30k triangles): 5 of 12 not extracted,
-  // the rest 4.5-5.0 % mean error of all joints. Swept with splits, the thighs part again
-  // above the knees and meet at the crotch: 1.25 % against 1.23 % for the same bodies with
-  // their knees apart, labels 98.3 % both. Under a skirt whose hem hangs just above the
-  // knees, the thighs part inside it: a skirt's loop round the legs within 0.1 of the
-  // stature above their join sends them to the inner shell (seeds 1-8 with a skirt: 4.2 ->
-  // 1.27 %, knees apart 1.24 %; with every artefact 1.61 / 1.63 %).
+  // the rest 4.5-5.0 % mean error of all joints. The thighs part again above the knees and
+  // meet at the crotch (read by a sweep with splits in session 12, by the sections over the
+  // legs' join since session 13, with the same figures): 1.25 % against 1.23 % for the
+  // same bodies with their knees apart, labels 98.3 % both. Under a skirt whose hem hangs
+  // just above the knees, the thighs part inside it: a skirt's loop round the legs within
+  // 0.1 of the stature above their join sends them to the inner shell (seeds 1-8 with a
+  // skirt: 4.2 -> 1.27 %, knees apart 1.24 %; with every artefact 1.61 / 1.63 %).
   Artefacts skirt;
   skirt.skirt = true;
   for (const Artefacts& artefacts : {Artefacts{}, skirt})
@@ -839,6 +840,67 @@ TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
         EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + 0.003f);
         EXPECT_GE(label_agreement(body, r), 0.97);
       }
+}
+
+TEST(Synthetic, ThighsPressedTogetherAreReadWhereTheirSectionStopsShowingTwo) {
+  // Thighs pressed together from the knees up never part (or part again more than 0.1 of
+  // the stature above the knees): the crotch was read at the knees, with no warning.
+  // Measured 2026-12-24 on seeds 1-12 (mixed poses, 30k triangles), mean error of all
+  // joints: pressed over the whole thigh 4.66 %, over its lower 0.3 three bodies not
+  // extracted ("no vertices after labelling"), the rest 1.2-5.1 %; 1.23 % with the thighs
+  // apart. Above the join the section is two lobes whose front and back dip between them,
+  // and the dip deepens again into the crotch: read there, 1.52 % (whole thigh) and 1.29 %
+  // (lower 0.3), labels 97.3 / 97.7 % (98.3 % apart). Under a skirt the pressed thighs are
+  // one loop inside its loop, which sends them to the inner shell (1.53 %).
+  // The least label agreement and the most mean joint error (of stature) over the same body's
+  // with its thighs apart.
+  struct Tolerance {
+    double labels;
+    float excess;
+  };
+  const auto check = [](uint64_t seed, RandomBodyOptions options, const Artefacts& artefacts, Tolerance tolerance) {
+    GenOptions gen;
+    gen.target_triangles = 30000;
+    gen.artefacts = artefacts;
+    const float contact = options.thigh_contact;
+    options.thigh_contact = 0;
+    const SyntheticBody free = generate_body(random_body_params(seed, options), gen);
+    options.thigh_contact = contact;
+    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+    const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_FALSE(warned(apart, "legs touch"));
+    EXPECT_TRUE(warned(r, "legs touch"));
+    EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
+    // Measured 2026-12-24: at most 2.3 % of stature from the same body's with its thighs
+    // apart, mean error at most 0.34 % above it, labels 96.3 % or more (with every
+    // artefact 0.63 % and 94.9 %).
+    for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
+      EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j);
+    EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + tolerance.excess);
+    EXPECT_GE(label_agreement(body, r), tolerance.labels);
+  };
+  Artefacts skirt;
+  skirt.skirt = true;
+  for (const auto& [contact, artefacts] :
+       {std::pair{1.0f, Artefacts{}}, std::pair{1.0f, skirt}, std::pair{0.3f, Artefacts{}}})
+    for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+      for (uint64_t seed : {3u, 11u}) {
+        SCOPED_TRACE(std::string(pose_name(pose)) + " seed " + std::to_string(seed) + " contact " +
+                     std::to_string(contact) + " " + to_string(artefacts));
+        check(seed, {.pose = pose, .thigh_contact = contact}, artefacts, {.labels = 0.95, .excess = 0.005f});
+      }
+  // Every artefact at once but duplicated vertices (the loader welds those). Seed 10's hole
+  // at the crotch tears the planes where the dip deepens: 4.9 % of stature before such a
+  // torn stretch was read as the crotch, 1.7 % now.
+  Artefacts every = Artefacts::all();
+  every.duplicate_vertices = false;
+  RandomBodyOptions mixed;
+  mixed.thigh_contact = 1.0f;
+  for (uint64_t seed : {3u, 10u, 11u}) {
+    SCOPED_TRACE("every artefact, seed " + std::to_string(seed));
+    check(seed, mixed, every, {.labels = 0.94, .excess = 0.01f});
+  }
 }
 
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
