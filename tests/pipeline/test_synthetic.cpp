@@ -805,6 +805,39 @@ TEST(Synthetic, ArmsTouchingTheBodyAreReadFromWhereTheyPart) {
   }
 }
 
+// How far a body whose legs touch below the crotch may read from the same body with its
+// legs apart: its pelvis, hips and knees (of stature), its mean joint error over the free
+// body's (of stature), and the least label agreement.
+struct LegsTouchingTolerance {
+  float joints;
+  float excess;
+  double labels;
+};
+
+// Generates body `seed` with `touching` (knees_together or thigh_contact) and without
+// (both cleared), extracts both, and checks the touching one against the free one: the
+// warning, the crotch source (the inner shell under a skirt), and the tolerance.
+void check_legs_touching(uint64_t seed, RandomBodyOptions touching, const Artefacts& artefacts,
+                         const LegsTouchingTolerance& tolerance) {
+  GenOptions gen;
+  gen.target_triangles = 30000;
+  gen.artefacts = artefacts;
+  RandomBodyOptions apart_options = touching;
+  apart_options.knees_together = false;
+  apart_options.thigh_contact = 0;
+  const SyntheticBody free = generate_body(random_body_params(seed, apart_options), gen);
+  const SyntheticBody body = generate_body(random_body_params(seed, touching), gen);
+  const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_FALSE(warned(apart, "legs touch"));
+  EXPECT_TRUE(warned(r, "legs touch"));
+  EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
+  for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
+    EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), tolerance.joints * r.frame.stature) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + tolerance.excess);
+  EXPECT_GE(label_agreement(body, r), tolerance.labels);
+}
+
 TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
   // Knees pressed together join the legs there: the crotch was read at the knees (hips
   // 20-26 % of stature off) or the legs lost their labels ("no vertices after labelling");
@@ -822,23 +855,11 @@ TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
     for (Pose pose : {Pose::T, Pose::A, Pose::Down})
       for (uint64_t seed : {3u, 11u}) {
         SCOPED_TRACE(std::string(pose_name(pose)) + " seed " + std::to_string(seed) + " " + to_string(artefacts));
-        GenOptions gen;
-        gen.target_triangles = 30000;
-        gen.artefacts = artefacts;
-        const SyntheticBody free = generate_body(random_body_params(seed, {.pose = pose}), gen);
-        const SyntheticBody body = generate_body(random_body_params(seed, {.pose = pose, .knees_together = true}), gen);
-        const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
-        const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-        EXPECT_FALSE(warned(apart, "legs touch"));
-        EXPECT_TRUE(warned(r, "legs touch"));
-        EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
-        // Where the same body with its knees apart has them (the pelvis's own convention
-        // puts it up to 5 % of stature from the generator's in either). Measured
-        // 2026-12-24: at most 1.3 % (the knees, whose shape the pad changes).
-        for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
-          EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), 0.02f * r.frame.stature) << joint_name(j);
-        EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + 0.003f);
-        EXPECT_GE(label_agreement(body, r), 0.97);
+        // Against the same body with its knees apart (the pelvis's own convention puts it
+        // up to 5 % of stature from the generator's in either). Measured 2026-12-24: at
+        // most 1.3 % (the knees, whose shape the pad changes).
+        check_legs_touching(seed, {.pose = pose, .knees_together = true}, artefacts,
+                            {.joints = 0.02f, .excess = 0.003f, .labels = 0.97});
       }
 }
 
@@ -851,35 +872,10 @@ TEST(Synthetic, ThighsPressedTogetherAreReadWhereTheirSectionStopsShowingTwo) {
   // apart. Above the join the section is two lobes whose front and back dip between them,
   // and the dip deepens again into the crotch: read there, 1.52 % (whole thigh) and 1.29 %
   // (lower 0.3), labels 97.3 / 97.7 % (98.3 % apart). Under a skirt the pressed thighs are
-  // one loop inside its loop, which sends them to the inner shell (1.53 %).
-  // The least label agreement and the most mean joint error (of stature) over the same body's
-  // with its thighs apart.
-  struct Tolerance {
-    double labels;
-    float excess;
-  };
-  const auto check = [](uint64_t seed, RandomBodyOptions options, const Artefacts& artefacts, Tolerance tolerance) {
-    GenOptions gen;
-    gen.target_triangles = 30000;
-    gen.artefacts = artefacts;
-    const float contact = options.thigh_contact;
-    options.thigh_contact = 0;
-    const SyntheticBody free = generate_body(random_body_params(seed, options), gen);
-    options.thigh_contact = contact;
-    const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
-    const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-    EXPECT_FALSE(warned(apart, "legs touch"));
-    EXPECT_TRUE(warned(r, "legs touch"));
-    EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
-    // Measured 2026-12-24: at most 2.3 % of stature from the same body's with its thighs
-    // apart, mean error at most 0.34 % above it, labels 96.3 % or more (with every
-    // artefact 0.63 % and 94.9 %).
-    for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
-      EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), 0.03f * r.frame.stature) << joint_name(j);
-    EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + tolerance.excess);
-    EXPECT_GE(label_agreement(body, r), tolerance.labels);
-  };
+  // one loop inside its loop, which sends them to the inner shell (1.53 %). On these
+  // bodies: pelvis, hips and knees at most 2.3 % of stature from the same body's with its
+  // thighs apart, mean error at most 0.34 % above it, labels 96.3 % or more (with every
+  // artefact 0.63 % and 94.9 %).
   Artefacts skirt;
   skirt.skirt = true;
   for (const auto& [contact, artefacts] :
@@ -888,7 +884,8 @@ TEST(Synthetic, ThighsPressedTogetherAreReadWhereTheirSectionStopsShowingTwo) {
       for (uint64_t seed : {3u, 11u}) {
         SCOPED_TRACE(std::string(pose_name(pose)) + " seed " + std::to_string(seed) + " contact " +
                      std::to_string(contact) + " " + to_string(artefacts));
-        check(seed, {.pose = pose, .thigh_contact = contact}, artefacts, {.labels = 0.95, .excess = 0.005f});
+        check_legs_touching(seed, {.pose = pose, .thigh_contact = contact}, artefacts,
+                            {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
       }
   // Every artefact at once but duplicated vertices (the loader welds those). Seed 10's hole
   // at the crotch tears the planes where the dip deepens: 4.9 % of stature before such a
@@ -899,7 +896,7 @@ TEST(Synthetic, ThighsPressedTogetherAreReadWhereTheirSectionStopsShowingTwo) {
   mixed.thigh_contact = 1.0f;
   for (uint64_t seed : {3u, 10u, 11u}) {
     SCOPED_TRACE("every artefact, seed " + std::to_string(seed));
-    check(seed, mixed, every, {.labels = 0.94, .excess = 0.01f});
+    check_legs_touching(seed, mixed, every, {.joints = 0.03f, .excess = 0.01f, .labels = 0.94});
   }
 }
 
