@@ -86,7 +86,7 @@ struct SweepRun {
   }
   // Whether the component owning c on plane k split off (SweepOptions::splits) the one
   // owning `from` on the plane where it was born.
-  bool split_off(uint32_t c, uint32_t k, uint32_t from) const {
+  bool split_off_from(uint32_t c, uint32_t k, uint32_t from) const {
     const SweepComponent& comp = sweep.components[sweep.owner(c, k)];
     return comp.split_from != kNone &&
            sweep.owner(comp.split_from, comp.birth_plane) == sweep.owner(from, comp.birth_plane);
@@ -365,7 +365,7 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
       const uint32_t c = run.sweep.region_component[k][j];
       if (c == kNone) continue;
       // In a sweep with splits a thigh that parts is a component split off the legs.
-      if (run.sweep.owner(c, k) != legs && !run.split_off(c, k, a)) continue;
+      if (run.sweep.owner(c, k) != legs && !run.split_off_from(c, k, a)) continue;
       const Region& region = run.planes[k].regions[j];
       if (!largest || region.area > largest->area) largest = &region;
       side_area[(region.centroid - m).dot(u) > 0] += region.area;
@@ -407,8 +407,8 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   // faded to the run's shallowest (kPressedRise / 2 over it): the crotch's own dip fades
   // from the crotch up, pressed thighs' does not.
   size_t hole = smooth.size();
-  const bool parted = std::any_of(smooth.begin(), smooth.end(), [](float d) { return std::isinf(d); });
-  for (size_t i = std::max<size_t>(knees, 1); i < smooth.size() && hole == smooth.size() && !parted; ++i)
+  const bool any_parted = std::any_of(smooth.begin(), smooth.end(), [](float d) { return std::isinf(d); });
+  for (size_t i = std::max<size_t>(knees, 1); i < smooth.size() && hole == smooth.size() && !any_parted; ++i)
     if (std::isnan(smooth[i]) && std::isfinite(smooth[i - 1]) &&
         smooth[i - 1] >= trough_below(i - 1) + 0.5f * kPressedRise)
       hole = i, smooth[i] = std::numeric_limits<float>::infinity();
@@ -920,7 +920,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
         // (A thigh parted from the other above a contact split off the legs, in a sweep with
         // splits; a leg's label above the join is split at the mirror plane below.)
         if (reading.crotch_ok() && k < crotch_plane &&
-            (owner == run.sweep.owner(reading.leg[side], k) || run.split_off(c, k, reading.leg[side])))
+            (owner == run.sweep.owner(reading.leg[side], k) || run.split_off_from(c, k, reading.leg[side])))
           p = static_cast<uint8_t>(leg_part(side));
         if (seg.arm_method[side] == ArmMethod::Lateral) continue;
         for (uint32_t piece : {reading.arm[side], reading.hand[side]})
