@@ -257,6 +257,13 @@ constexpr float kMinThighAreaRatio = 0.4f;
 constexpr float kPressedDip = 0.003f;
 constexpr float kMinPressedRun = 0.12f;
 constexpr float kPressedRise = 0.0005f;
+// kThighReach beyond the join is an adult's, whose knees are at 0.285 of the stature
+// (Winter). Legs that join lower are shorter (a cartoon's crotch can sit at a quarter of
+// the stature, its knees at 0.18), and their knees' contact with them: the reach scales by
+// the join's height over kAdultKneeHeight, never up. kMinPressedRun does not: a run that
+// short ends at a skirt's hem as often as at a crotch (measured 2026-12-24: scaled as
+// well, three skirted adults of 40 with pressed thighs read their crotch at the hem).
+constexpr float kAdultKneeHeight = 0.285f;
 
 // How far closed polygon `points` dips in front and behind between two lobes, the smaller
 // of the two dips. Lines across it run perpendicular to the segment from one leg's centre l
@@ -382,7 +389,8 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     dips.push_back(dip);
   }
   out.end = join + static_cast<uint32_t>(dips.size());
-  const size_t knees = run.planes_over(kThighReach);
+  const float legs = std::min(1.0f, run.planes[join].value / (kAdultKneeHeight * run.stature));
+  const size_t knees = run.planes_over(legs * kThighReach);
   if (dips.size() < run.planes_over(kMinPressedRun) || out.end == run.spacing.count || dips.size() <= knees) return out;
   // Each dip of a whole pressed section the mean of those of its plane and its neighbours:
   // noise makes a dip jump by a plane.
@@ -412,9 +420,13 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     if (std::isnan(smooth[i]) && std::isfinite(smooth[i - 1]) &&
         smooth[i - 1] >= trough_below(i - 1) + 0.5f * kPressedRise)
       hole = i, smooth[i] = std::numeric_limits<float>::infinity();
+  // A parted plane lies above the knees' contact wherever it is: on short legs the thighs
+  // can part and meet the crotch within kThighReach of the join.
   size_t peak = smooth.size();  // none yet
-  for (size_t i = knees; i < smooth.size(); ++i)
-    if (!std::isnan(smooth[i]) && (peak == smooth.size() || smooth[i] >= smooth[peak])) peak = i;
+  for (size_t i = 0; i < smooth.size(); ++i)
+    if ((i >= knees || std::isinf(smooth[i])) && !std::isnan(smooth[i]) &&
+        (peak == smooth.size() || smooth[i] >= smooth[peak]))
+      peak = i;
   if (hole != smooth.size() && peak == hole) {
     out.crotch = join + static_cast<uint32_t>(hole);  // crotch_within_hole reads into it
   } else if (peak != smooth.size() && trough_below(peak) <= smooth[peak] - kPressedRise) {

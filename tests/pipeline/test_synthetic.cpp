@@ -900,6 +900,33 @@ TEST(Synthetic, ThighsPressedTogetherAreReadWhereTheirSectionStopsShowingTwo) {
   }
 }
 
+TEST(Synthetic, ShortLegsTouchingBelowTheCrotchAreReadWhereTheThighsPart) {
+  // A cartoon's legs can be a third of its stature (the hip joints at 0.31-0.34): knees
+  // and thighs are shorter, and the thighs part over their knees' contact and meet at the
+  // crotch within 0.1 of the stature. The knees' own dip was skipped over that fixed
+  // reach, and the crotch read at the knees (the legs' join, below the plausible 20 %):
+  // measured 2026-12-24 on the first ten cartoon seeds with legs of 0.36 or less, mean
+  // error of all joints, legs apart 1.55 %, knees together 4.78 %, thighs pressed over
+  // their whole length 5.85 %, over half 2.00 %. The reach now scales with the legs' join:
+  // 1.59, 2.12 and 1.65 % (one whole-thigh body of the ten still read from proportions).
+  // The labels' floor is the free bodies': a cartoon's thick thighs blend into its pelvis,
+  // and seed 76 with its legs apart agrees on 91.7 % (seeds 10 and 41: 96-98 %).
+  for (uint64_t seed : {10u, 41u, 76u}) {
+    RandomBodyOptions cartoon;
+    cartoon.cartoon = true;
+    ASSERT_LE(random_body_params(seed, cartoon).legs, 0.36f) << "seed " << seed;
+    RandomBodyOptions knees = cartoon, half = cartoon, whole = cartoon;
+    knees.knees_together = true;
+    half.thigh_contact = 0.5f;
+    whole.thigh_contact = 1.0f;
+    for (const RandomBodyOptions& touching : {knees, half, whole}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (touching.knees_together ? " knees" : " contact ") +
+                   (touching.knees_together ? "" : std::to_string(touching.thigh_contact)));
+      check_legs_touching(seed, touching, Artefacts{}, {.joints = 0.03f, .excess = 0.005f, .labels = 0.9});
+    }
+  }
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
