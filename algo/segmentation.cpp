@@ -358,12 +358,20 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   const Vec2 ca = run.family_section(join - 1, run.sweep.owner(a, join - 1)).centre;
   const Vec2 cb = run.family_section(join - 1, run.sweep.owner(b, join - 1)).centre;
   const Vec2 u = (cb - ca).normalized(), m = 0.5f * (ca + cb);
+  const float thigh_area = 0.5f * std::min(run.family_area(join - 1, run.sweep.owner(a, join - 1)),
+                                           run.family_area(join - 1, run.sweep.owner(b, join - 1)));
   // Per plane from the join up: a parted plane's is infinite, a torn one's (its section
   // closed across a gap: a hole, a clothing shell's edge) unknown, for kThighReach at most.
+  // Thighs pressed tight enough to fill the groove dip less than kPressedDip over a few
+  // planes below where they part: from such a shallow plane on, the planes belong to the
+  // run where one parted into two thighs (each side half a leg's section below the join or
+  // more) follows within kThighReach, and end it otherwise (over an ordinary crotch the
+  // pelvis's dip fades, and a torn chest higher up can show two scraps).
   constexpr float kTorn = std::numeric_limits<float>::quiet_NaN();
   const uint32_t max_torn = run.planes_over(kThighReach);
   uint32_t torn = 0;
   std::vector<float> dips;
+  uint32_t pending = 0;  // planes from a shallow one on that no parted one followed yet
   for (uint32_t k = join; k < run.spacing.count; ++k) {
     const Region* largest = nullptr;
     float side_area[2] = {0, 0};
@@ -385,9 +393,16 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
                       : outline.gap_closed ? kTorn
                                            : pressed_dip(outline.points, ca, cb) / run.stature;
     torn = std::isnan(dip) ? torn + 1 : 0;
-    if (torn > max_torn || dip < kPressedDip) break;  // (a NaN compares false)
+    if (torn > max_torn) break;
+    if (parted && std::min(side_area[0], side_area[1]) >= thigh_area) {
+      pending = 0;
+    } else if (pending > 0 || dip < kPressedDip) {  // (a NaN compares false)
+      ++pending;
+    }
     dips.push_back(dip);
+    if (pending > max_torn) break;
   }
+  dips.resize(dips.size() - pending);
   out.end = join + static_cast<uint32_t>(dips.size());
   const float legs = std::min(1.0f, run.planes[join].value / (kAdultKneeHeight * run.stature));
   const size_t knees = run.planes_over(legs * kThighReach);

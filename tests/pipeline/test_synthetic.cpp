@@ -814,9 +814,24 @@ struct LegsTouchingTolerance {
   double labels;
 };
 
-// Generates body `seed` with `touching` (knees_together or thigh_contact) and without
-// (both cleared), extracts both, and checks the touching one against the free one: the
-// warning, the crotch source (the inner shell under a skirt), and the tolerance.
+// Extracts `body`, whose legs touch below the crotch, and `free`, the same body with its
+// legs apart, and checks the touching one against the free one: the warning, the crotch
+// source (the inner shell under a skirt), and the tolerance.
+void check_legs_touching(const SyntheticBody& body, const SyntheticBody& free, bool skirt,
+                         const LegsTouchingTolerance& tolerance) {
+  const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_FALSE(warned(apart, "legs touch"));
+  EXPECT_TRUE(warned(r, "legs touch"));
+  EXPECT_EQ(r.segmentation.crotch_source, skirt ? "inner shell" : "slices");
+  for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
+    EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), tolerance.joints * r.frame.stature) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + tolerance.excess);
+  EXPECT_GE(label_agreement(body, r), tolerance.labels);
+}
+
+// The same for body `seed` generated with `touching` (knees_together or thigh_contact) and
+// without (both cleared).
 void check_legs_touching(uint64_t seed, RandomBodyOptions touching, const Artefacts& artefacts,
                          const LegsTouchingTolerance& tolerance) {
   GenOptions gen;
@@ -825,17 +840,8 @@ void check_legs_touching(uint64_t seed, RandomBodyOptions touching, const Artefa
   RandomBodyOptions apart_options = touching;
   apart_options.knees_together = false;
   apart_options.thigh_contact = 0;
-  const SyntheticBody free = generate_body(random_body_params(seed, apart_options), gen);
-  const SyntheticBody body = generate_body(random_body_params(seed, touching), gen);
-  const ExtractResult apart = extract_skeleton(free.mesh, test::tbb_engine());
-  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-  EXPECT_FALSE(warned(apart, "legs touch"));
-  EXPECT_TRUE(warned(r, "legs touch"));
-  EXPECT_EQ(r.segmentation.crotch_source, artefacts.skirt ? "inner shell" : "slices");
-  for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
-    EXPECT_LT((r.joints[j] - apart.joints[j]).norm(), tolerance.joints * r.frame.stature) << joint_name(j);
-  EXPECT_LT(mean_joint_error(body, r), mean_joint_error(free, apart) + tolerance.excess);
-  EXPECT_GE(label_agreement(body, r), tolerance.labels);
+  check_legs_touching(generate_body(random_body_params(seed, touching), gen),
+                      generate_body(random_body_params(seed, apart_options), gen), artefacts.skirt, tolerance);
 }
 
 TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
@@ -924,6 +930,32 @@ TEST(Synthetic, ShortLegsTouchingBelowTheCrotchAreReadWhereTheThighsPart) {
                    (touching.knees_together ? "" : std::to_string(touching.thigh_contact)));
       check_legs_touching(seed, touching, Artefacts{}, {.joints = 0.03f, .excess = 0.005f, .labels = 0.9});
     }
+  }
+}
+
+TEST(Synthetic, ThighsPressedTooTightToDipAreReadWhereTheyPart) {
+  // Thighs pressed over their lower 0.4 with every trait (legs nearly together among
+  // them) can fill the groove between them: over 4-8 planes below where they part the
+  // section dips less than 0.3 % of the stature, which ended the run of two-thigh sections
+  // 5 planes over the join, too short, and the crotch was read at the knees (in the
+  // plausible range for a cartoon, so nothing objected). The archive below (40 bodies):
+  // 1.42 % mean core, worst 5.33 %, three bodies 4.7-5.3 % (hips 13-16 % of the diagonal
+  // off). The run now goes on over such shallow planes where the thighs part (each side
+  // half a leg's section or more) within 0.1 of the stature: 1.12 %, worst 1.50 %, those
+  // three 0.90-1.06 %. Measured 2026-12-24.
+  ArchiveOptions archive;
+  archive.seed = 94;
+  archive.count = 40;
+  archive.body.trait_probability = 1.0f;
+  archive.body.touch = Touch::HandsOnThighs;
+  archive.gen.target_triangles = 30000;
+  archive.random_frame = true;
+  ArchiveOptions apart = archive;
+  archive.body.thigh_contact = 0.4f;
+  for (uint32_t index : {5u, 21u, 34u}) {
+    SCOPED_TRACE("body " + std::to_string(index));
+    check_legs_touching(generate_archive_body(archive, index), generate_archive_body(apart, index), false,
+                        {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
   }
 }
 
