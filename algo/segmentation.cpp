@@ -306,6 +306,19 @@ float pressed_dip(std::span<const Vec2> points, const Vec2& l, const Vec2& r) {
 // clothing shell hugs them (about 1.1).
 constexpr float kGarmentAreaRatio = 1.5f;
 
+// Legs a and b on the plane below `join`, the first where they share a component: their
+// sections' centres, and a leg's size for the tests over the join (half the smaller leg's
+// cross-section).
+struct LegsBelowJoin {
+  Vec2 a, b;
+  float leg_area = 0;
+};
+LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join) {
+  const uint32_t k = join - 1, owner_a = run.sweep.owner(a, k), owner_b = run.sweep.owner(b, k);
+  return {run.family_section(k, owner_a).centre, run.family_section(k, owner_b).centre,
+          0.5f * std::min(run.family_area(k, owner_a), run.family_area(k, owner_b))};
+}
+
 // True when, on plane k where legs a and b first share a component or on one of the
 // `above` planes over it, their region is an outer loop around at least two loops of a
 // leg's size (half the smaller leg's cross-section on the plane below k), or around one of
@@ -315,10 +328,7 @@ constexpr float kGarmentAreaRatio = 1.5f;
 // legs below a skirt's hem.
 bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
   if (k == 0 || k == kNone) return false;
-  const float leg_area = 0.5f * std::min(run.family_area(k - 1, run.sweep.owner(a, k - 1)),
-                                         run.family_area(k - 1, run.sweep.owner(b, k - 1)));
-  const Vec2 ca = run.family_section(k - 1, run.sweep.owner(a, k - 1)).centre;
-  const Vec2 cb = run.family_section(k - 1, run.sweep.owner(b, k - 1)).centre;
+  const LegsBelowJoin legs = legs_below_join(run, a, b, k);
   bool enclosed = false;
   for (uint32_t q = k; q <= std::min(k + above, run.spacing.count - 1) && !enclosed; ++q) {
     const PlaneSection& plane = run.planes[q];
@@ -328,10 +338,10 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint
       bool pressed = false;
       for (size_t i = 1; i < region.loops.size(); ++i) {
         const Loop& loop = plane.loops[region.loops[i]];
-        if (loop.area <= leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
+        if (loop.area <= legs.leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
         ++inside;
-        pressed = pressed || (loop.area >= 4 * leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
-                              pressed_dip(loop.points, ca, cb) >= kPressedDip * run.stature);
+        pressed = pressed || (loop.area >= 4 * legs.leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
+                              pressed_dip(loop.points, legs.a, legs.b) >= kPressedDip * run.stature);
       }
       enclosed = enclosed || inside >= 2 || pressed;
     });
@@ -355,11 +365,8 @@ struct TwoThighs {
 TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join) {
   TwoThighs out;
   if (join == kNone || join == 0) return out;
-  const Vec2 ca = run.family_section(join - 1, run.sweep.owner(a, join - 1)).centre;
-  const Vec2 cb = run.family_section(join - 1, run.sweep.owner(b, join - 1)).centre;
-  const Vec2 u = (cb - ca).normalized(), m = 0.5f * (ca + cb);
-  const float thigh_area = 0.5f * std::min(run.family_area(join - 1, run.sweep.owner(a, join - 1)),
-                                           run.family_area(join - 1, run.sweep.owner(b, join - 1)));
+  const LegsBelowJoin below = legs_below_join(run, a, b, join);
+  const Vec2 u = (below.b - below.a).normalized(), m = 0.5f * (below.a + below.b);
   // Per plane from the join up: a parted plane's is infinite, a torn one's (its section
   // closed across a gap: a hole, a clothing shell's edge) unknown, for kThighReach at most.
   // Thighs pressed tight enough to fill the groove dip less than kPressedDip over a few
@@ -391,10 +398,10 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     const Loop& outline = run.planes[k].loops[largest->loops[0]];
     const float dip = parted            ? std::numeric_limits<float>::infinity()
                       : outline.gap_closed ? kTorn
-                                           : pressed_dip(outline.points, ca, cb) / run.stature;
+                                           : pressed_dip(outline.points, below.a, below.b) / run.stature;
     torn = std::isnan(dip) ? torn + 1 : 0;
     if (torn > max_torn) break;
-    if (parted && std::min(side_area[0], side_area[1]) >= thigh_area) {
+    if (parted && std::min(side_area[0], side_area[1]) >= below.leg_area) {
       pending = 0;
     } else if (pending > 0 || dip < kPressedDip) {  // (a NaN compares false)
       ++pending;
@@ -404,8 +411,8 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   }
   dips.resize(dips.size() - pending);
   out.end = join + static_cast<uint32_t>(dips.size());
-  const float legs = std::min(1.0f, run.planes[join].value / (kAdultKneeHeight * run.stature));
-  const size_t knees = run.planes_over(legs * kThighReach);
+  const float leg_scale = std::min(1.0f, run.planes[join].value / (kAdultKneeHeight * run.stature));
+  const size_t knees = run.planes_over(leg_scale * kThighReach);
   if (dips.size() < run.planes_over(kMinPressedRun) || out.end == run.spacing.count || dips.size() <= knees) return out;
   // Each dip of a whole pressed section the mean of those of its plane and its neighbours:
   // noise makes a dip jump by a plane.
