@@ -516,6 +516,18 @@ constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;
 // stature up: 1 of 67 facing backwards at each cut height up to 6 %, 3 at 8 % (the feet's
 // offset alone: 13-21 of the 60 generated bodies wrong from 2 % up).
 constexpr float kAnklesHeight = 0.07f, kKneesHeight = 0.28f;
+// Shanks that lean less than kShanksLeanMin (fraction of stature) say little; there the
+// feet's offset decides where it is kFeetAheadMin or more and their section is at least
+// kNoStubAreaOverShins times the shins' (an ankle's stub is about half). A cartoon's thick
+// shins fail the area test above (its foot, 0.1 of the stature long, has 1.2 times the
+// shin's section) with the feet well ahead (0.027), and its short legs put kKneesHeight on
+// the thigh, 0.0003 ahead of the ankles, the wrong way once in two. Measured 2026-12-25 on
+// 40 generated bodies (half cartoons) intact and with the soles cut 1-8 % of stature up,
+// and the seven real models cut so: where the shanks leaned under 0.004 and the feet's
+// offset reached kFeetAheadMin, the offset was wrong only on cesiumman cut 6 % up, whose
+// stub has 0.89 of the shins' section.
+constexpr float kShanksLeanMin = 0.004f;
+constexpr float kNoStubAreaOverShins = 1.0f;
 
 // Turns the orthonormal pair (a, b) by `angle` in their plane, a towards b.
 void turn_pair(Vec3& a, Vec3& b, double angle) {
@@ -660,8 +672,11 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     } else {
       const auto [ankles, knees] =
           section_centres(mesh, engine, up, lo + kAnklesHeight * h, (kKneesHeight - kAnklesHeight) * h, h);
-      if ((knees.centre - ankles.centre).dot(forward) < 0) forward = -forward;
-      frame.forward_source = "shanks";
+      const float lean = (knees.centre - ankles.centre).dot(forward);
+      const bool feet = std::abs(lean) < kShanksLeanMin * h && std::abs(ahead) >= kFeetAheadMin * h &&
+                        bands[0].area >= kNoStubAreaOverShins * bands[1].area;
+      if ((feet ? ahead : lean) < 0) forward = -forward;
+      frame.forward_source = feet ? "feet" : "shanks";
     }
   }
   // A standing body's centre above its feet (OrientationOptions::balance_max_deg).

@@ -346,6 +346,31 @@ TEST(Synthetic, FeetCutOffUnderASkirtFaceForwardFromTheLegsInside) {
   expect_facing_without_soles(200, 216, skirt, "shanks");
 }
 
+TEST(Synthetic, CartoonFeetOverThickShinsFaceForward) {
+  // A cartoon with thick shins and small feet (0.1 of its stature long) whose knees are
+  // pressed together: its feet's section has only 1.2 times the shins', under the 1.5 that
+  // tells intact feet from ankles' stubs, though the feet lie 0.027 of the stature ahead.
+  // The shanks decided, and its short legs put their knee band on the thighs, 0.0003
+  // ahead of the ankles and the wrong way: it came out facing backwards, left and right
+  // swapped (20 % mean core of the diagonal, 1.18 % swap-free). Where the shanks lean
+  // that little and the lowest section is no stub (at least the shins'), the feet decide.
+  ArchiveOptions archive;
+  archive.seed = 100;
+  archive.count = 40;
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 0.4f;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.body.knees_together = true;
+  archive.body.thigh_contact = 0.3f;
+  archive.gen.target_triangles = 30000;
+  archive.random_frame = true;
+  const SyntheticBody body = generate_archive_body(archive, 38);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f);
+  EXPECT_EQ(r.frame.forward_source, "feet");
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
   // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
