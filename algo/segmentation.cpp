@@ -238,7 +238,8 @@ constexpr float kMinArmReach = 0.18f;
 // How far above the plane where the legs join (fraction of stature) a contact of the knees
 // reaches: its own dip between the thighs, a skirt's hem just above it. And the least area
 // of the sections on one side of the legs' midpoint against the other's for a plane to show
-// the thighs parted (a hand resting on a thigh has a fifth of its section).
+// the thighs parted (a hand resting on a thigh has a fifth of its section); each side must
+// also hold half a leg's section below the join.
 constexpr float kThighReach = 0.1f;
 constexpr float kMinThighAreaRatio = 0.4f;
 
@@ -323,8 +324,8 @@ LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint3
 // `above` planes over it, their region is an outer loop around at least two loops of a
 // leg's size (half the smaller leg's cross-section on the plane below k), or around one of
 // two legs' size (the whole section below) that it is kGarmentAreaRatio larger than and
-// that dips kPressedDip or more between the legs' centres below k: a skirt or coat hanging
-// around the legs, not the crotch. Planes above: knees or thighs pressed together join the
+// that dips between the legs' centres below k (by any depth: thighs pressed tight fill the
+// groove): a skirt or coat hanging around the legs, not the crotch. Planes above: knees or thighs pressed together join the
 // legs below a skirt's hem.
 bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
   if (k == 0 || k == kNone) return false;
@@ -341,7 +342,7 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint
         if (loop.area <= legs.leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
         ++inside;
         pressed = pressed || (loop.area >= 4 * legs.leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
-                              pressed_dip(loop.points, legs.a, legs.b) >= kPressedDip * run.stature);
+                              pressed_dip(loop.points, legs.a, legs.b) > 0);
       }
       enclosed = enclosed || inside >= 2 || pressed;
     });
@@ -370,10 +371,10 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   // Per plane from the join up: a parted plane's is infinite, a torn one's (its section
   // closed across a gap: a hole, a clothing shell's edge) unknown, for kThighReach at most.
   // Thighs pressed tight enough to fill the groove dip less than kPressedDip over a few
-  // planes below where they part: from such a shallow plane on, the planes belong to the
-  // run where one parted into two thighs (each side half a leg's section below the join or
-  // more) follows within kThighReach, and end it otherwise (over an ordinary crotch the
-  // pelvis's dip fades, and a torn chest higher up can show two scraps).
+  // planes (or one, by noise): from such a shallow plane on, the planes belong to the run
+  // where a deeper or parted one follows within kThighReach, and end it otherwise (over an
+  // ordinary crotch the pelvis's dip fades for good). Parted means into two thighs: each
+  // side half a leg's section below the join or more, not two scraps of a torn chest.
   constexpr float kTorn = std::numeric_limits<float>::quiet_NaN();
   const uint32_t max_torn = run.planes_over(kThighReach);
   uint32_t torn = 0;
@@ -394,16 +395,17 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     }
     if (!largest) break;
     const bool parted =
-        std::min(side_area[0], side_area[1]) >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]);
+        std::min(side_area[0], side_area[1]) >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]) &&
+        std::min(side_area[0], side_area[1]) >= below.leg_area;
     const Loop& outline = run.planes[k].loops[largest->loops[0]];
     const float dip = parted            ? std::numeric_limits<float>::infinity()
                       : outline.gap_closed ? kTorn
                                            : pressed_dip(outline.points, below.a, below.b) / run.stature;
     torn = std::isnan(dip) ? torn + 1 : 0;
     if (torn > max_torn) break;
-    if (parted && std::min(side_area[0], side_area[1]) >= below.leg_area) {
+    if (dip >= kPressedDip) {  // deep or parted: confirms the shallow planes before it
       pending = 0;
-    } else if (pending > 0 || dip < kPressedDip) {  // (a NaN compares false)
+    } else if (pending > 0 || !std::isnan(dip)) {  // a torn plane starts no shallow stretch
       ++pending;
     }
     dips.push_back(dip);

@@ -984,6 +984,33 @@ TEST(Synthetic, ThighsPressedTooTightToDipAreReadWhereTheyPart) {
   }
 }
 
+TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
+  // A skirt over thighs pressed together over 0.7 of their length (A-pose, a ponytail,
+  // holes and noise). Pressed tight, their groove dips 0.1-0.2 % of the stature inside the
+  // skirt's loop, under the 0.3 % that the garment verdict asked of it (body 0), or one
+  // plane of the run of two-thigh sections does (body 22, noise): the skirt was not seen,
+  // or the run ended, and the crotch was read at the knees (5.4 % mean core of the
+  // diagonal, the archive 1.39 % with both). The verdict now takes any dip between the
+  // legs, and a shallow plane stays in the run when a deeper or parted one follows within
+  // 0.1 of the stature: 0.96 and 1.07 %, the archive 1.17 %. Measured 2026-12-25.
+  ArchiveOptions archive;
+  archive.seed = 98;
+  archive.count = 40;
+  archive.body.pose = Pose::A;
+  archive.body.trait_probability = 0.5f;
+  archive.body.hair = Hair::Ponytail;
+  archive.gen.target_triangles = 30000;
+  archive.gen.artefacts = parse_artefacts("skirt,holes,noise");
+  archive.random_frame = true;
+  ArchiveOptions apart = archive;
+  archive.body.thigh_contact = 0.7f;
+  for (uint32_t index : {0u, 22u}) {
+    SCOPED_TRACE("body " + std::to_string(index));
+    check_legs_touching(generate_archive_body(archive, index), generate_archive_body(apart, index), true,
+                        {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
+  }
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
