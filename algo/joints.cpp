@@ -343,11 +343,11 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
     J[left ? Joint::LeftAnkle : Joint::RightAnkle] = leg.narrow;
     J[left ? Joint::LeftFoot : Joint::RightFoot] = leg.end;
   }
-  // Torso: head top is its end point; the neck the thinnest horizontal cross-section
+  // Torso: head top is its end point; the neck below the thinnest horizontal cross-section
   // between the armpits and the head; the pelvis a little above the middle of the hips;
   // the chest on the torso chain at the armpits' height.
   J[Joint::HeadTop] = mesh.positions[sk[Part::Torso].source];
-  J[Joint::Neck] = neck_from_slices(seg, J[Joint::HeadTop].z(), stature);
+  J[Joint::Neck] = neck_from_slices(seg, J[Joint::HeadTop].z(), stature) - Vec3(0, 0, opt.neck_below_thinnest * stature);
   J[Joint::Head] = J[Joint::Neck] + opt.head_fraction * (J[Joint::HeadTop] - J[Joint::Neck]);
   J[Joint::Pelvis] = 0.5f * (J[Joint::LeftHip] + J[Joint::RightHip]) + Vec3(0, 0, opt.pelvis_above_hips * stature);
   const float armpit_z = 0.5f * (seg.armpit_z[kLeft] + seg.armpit_z[kRight]);

@@ -10,9 +10,10 @@
 //    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
 //    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
 //  - from the cross-section profile (3.3.1 (3)): the wrist at the geodesic isoline past
-//    the fingers that is narrowest relative to the palm before it, the neck at the
-//    thinnest horizontal torso section above the armpits; the ankle on the fitted shank
-//    axis at ankle_height (the thinnest shank section lies well above the ankle joint);
+//    the fingers that is narrowest relative to the palm before it, the neck
+//    neck_below_thinnest under the thinnest horizontal torso section above the armpits;
+//    the ankle on the fitted shank axis at ankle_height (the thinnest shank section lies
+//    well above the ankle joint);
 //  - elbow and knee from proportions (eq. 6, published segment ratios), taken on the
 //    chain, which follows a bent limb (3.3.1 (4));
 //  - refinement (3.3.2): a joint outside the body moves to its chain's nearest point
@@ -43,6 +44,13 @@ struct JointOptions {
   // Head joint between neck and head top (MakeHuman and Mixamo rigs put the skull base
   // at about 0.35-0.4 of the way).
   float head_fraction = 0.38f;
+  // The neck joint this far (fraction of stature) below the thinnest section: rigs put it
+  // at the neck's base, and the thinnest section lies above it on all seven real models
+  // (0.4-1.4 %, mean 0.9 %) and on generated bodies (3.1 %). Measured 2026-12-25, mean
+  // core error: real 1.39 % at 0 -> 1.37 % at 0.005 and 0.01 -> 1.38 % at 0.015 (the neck
+  // nearer on six of the seven); 60 A-poses 1.08 -> 1.03 %, 60 arms down 1.09 -> 1.02 %,
+  // 40 T-poses 1.00 -> 0.96 % at 0.01.
+  float neck_below_thinnest = 0.01f;
   // Heights the cuts cannot see, as fractions of stature (anatomical proportions; see
   // Winter's table: shoulder 0.818 H, hip joint 0.530 H, ankle 0.039 H):
   float shoulder_above_armpit = 0.04f;  // shoulder joint above the armpit cut
