@@ -325,8 +325,8 @@ LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint3
 // leg's size (half the smaller leg's cross-section on the plane below k), or around one of
 // two legs' size (the whole section below) that it is kGarmentAreaRatio larger than and
 // that dips between the legs' centres below k (by any depth: thighs pressed tight fill the
-// groove): a skirt or coat hanging around the legs, not the crotch. Planes above: knees or thighs pressed together join the
-// legs below a skirt's hem.
+// groove): a skirt or coat hanging around the legs, not the crotch. Planes above: knees or
+// thighs pressed together join the legs below a skirt's hem.
 bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
   if (k == 0 || k == kNone) return false;
   const LegsBelowJoin legs = legs_below_join(run, a, b, k);
@@ -379,7 +379,7 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   const uint32_t max_torn = run.planes_over(kThighReach);
   uint32_t torn = 0;
   std::vector<float> dips;
-  uint32_t pending = 0;  // planes from a shallow one on that no parted one followed yet
+  uint32_t pending = 0;  // planes from a shallow one on that no deeper or parted one followed
   for (uint32_t k = join; k < run.spacing.count; ++k) {
     const Region* largest = nullptr;
     float side_area[2] = {0, 0};
