@@ -962,12 +962,12 @@ TEST(Synthetic, ThighsPressedTooTightToDipAreReadWhereTheyPart) {
   // Thighs pressed over their lower 0.4 with every trait (legs nearly together among
   // them) can fill the groove between them: over 4-8 planes below where they part the
   // section dips less than 0.3 % of the stature, which ended the run of two-thigh sections
-  // 5 planes over the join, too short, and the crotch was read at the knees (in the
-  // plausible range for a cartoon, so nothing objected). The archive below (40 bodies):
-  // 1.42 % mean core, worst 5.33 %, three bodies 4.7-5.3 % (hips 13-16 % of the diagonal
-  // off). The run now goes on over such shallow planes where the thighs part (each side
-  // half a leg's section or more) within 0.1 of the stature: 1.12 %, worst 1.50 %, those
-  // three 0.90-1.06 %. Measured 2026-12-24.
+  // 5 planes over the join, too short, and the crotch was read at the knees (27 % of the
+  // stature, inside the plausible 20-70 %, so nothing objected). The archive below (40
+  // bodies): 1.42 % mean core, worst 5.33 %, three bodies 4.7-5.3 % (hips 13-16 % of the
+  // diagonal off). The run now goes on over such shallow planes where a deeper plane or
+  // one parted into two thighs follows within 0.1 of the stature: 1.12 %, worst 1.50 %,
+  // those three 0.90-1.06 %. Measured 2026-12-24.
   ArchiveOptions archive;
   archive.seed = 94;
   archive.count = 40;
