@@ -22,6 +22,9 @@ constexpr uint32_t kNone = UINT32_MAX;
 // How far from the mirror plane (fraction of stature) a component the sweep did not link
 // to the legs may start and still count as body.
 constexpr float kUnlinkedOffCentre = 0.05f;
+// How far above the lowest one (fraction of stature) a support's first section may lie:
+// the feet of a standing body both reach the floor, one perhaps lifted a little.
+constexpr float kSupportBand = 0.05f;
 constexpr int kLeft = 0, kRight = 1;
 
 Part arm_part(int side) { return side == kLeft ? Part::LeftArm : Part::RightArm; }
@@ -469,6 +472,13 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   std::vector<uint32_t> feet;
   for (uint32_t c = 0; c < comps.size(); ++c)
     if (comps[c].birth_plane < planes_for(0.2f) && run.lifetime(c) >= persistent) feet.push_back(c);
+  // Supports stand on the floor: a cartoon's long arms hang to 15 % of the stature, and
+  // with the knees together a shin alone is no larger than a forearm.
+  if (!feet.empty()) {
+    uint32_t lowest = kNone;
+    for (uint32_t c : feet) lowest = std::min(lowest, comps[c].birth_plane);
+    std::erase_if(feet, [&](uint32_t c) { return comps[c].birth_plane > lowest + planes_for(kSupportBand); });
+  }
   std::sort(feet.begin(), feet.end(), [&](uint32_t a, uint32_t b) { return comps[a].volume > comps[b].volume; });
   if (feet.size() < 2) {
     r.problem = "the slices show one cross-section at the floor, not two legs";

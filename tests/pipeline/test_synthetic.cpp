@@ -371,6 +371,30 @@ TEST(Synthetic, CartoonFeetOverThickShinsFaceForward) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, CartoonHandsHangingLowAreNoSupports) {
+  // A cartoon with arms of 0.36 of its stature, hanging, and short legs whose knees are
+  // pressed together: its hands hang to 15 % of the stature, where the slices first cut
+  // them, and its shins merge into the body at the knees, so a shin's volume is no larger
+  // than an arm's. Both arms counted as supports "at the floor" (born under 0.2 of the
+  // stature) as large as a leg, and the body was refused as "4 separate supports at the
+  // floor, not two legs". Supports now start within 0.05 of the stature of the lowest.
+  ArchiveOptions archive;
+  archive.seed = 131;
+  archive.count = 40;
+  archive.body.pose = Pose::Down;
+  archive.body.cartoon = true;
+  archive.body.hair = Hair::Ponytail;
+  archive.body.knees_together = true;
+  archive.body.trait_probability = 0.6f;
+  archive.gen.target_triangles = 30000;
+  archive.gen.artefacts = parse_artefacts("noise,holes,uneven_density");
+  archive.random_frame = true;
+  const SyntheticBody body = generate_archive_body(archive, 9);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_EQ(r.segmentation.crotch_source, "slices");
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 TEST(Synthetic, SidewaysLeanWithinTheAxisSnapIsTurnedUpright) {
   // Bodies leaning 10 degrees sideways in their input's frame: the input's up axis stood
   // (within axis_snap_deg), the mirror plane held square to it left both feet on one side,
