@@ -506,8 +506,11 @@ constexpr float kFeetAheadMin = 0.012f;
 // intact 2.4-6.4 for nine in ten, the lowest 0.15 under a floor-length dress before
 // section_centres dropped the dress's loop; soles cut 2-8 % of stature up, 0.4-0.6 for
 // most, at most 3.0, and the feet's offset wrong in one in three, cesiumman's and ninja's
-// by more than kFeetAheadMin). Sections that close nowhere (area 0 on both: a torn or
-// low-poly mesh) leave it to the feet's offset.
+// by more than kFeetAheadMin). A feet section that closes nowhere (area 0: torn, by a
+// hole in each sole, or a low-poly mesh) leaves it to the feet's offset too: a stub left
+// by cut soles closes (the harness of kShanksLeanMin's figures never saw one open), and the
+// shanks can lean the wrong way (an adult with its thighs pressed together and holes of
+// 3.3 % of stature in both soles: feet 0.037 ahead, shanks 0.006 back).
 constexpr float kFeetAreaOverShins = 1.5f;
 constexpr float kFeetHeight = 0.02f, kShinsHeight = 0.10f;
 // Without the feet, the knees (kKneesHeight above the lowest point) lie ahead of the
@@ -666,7 +669,8 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
     frame.forward_source = "override";
   } else {
     const float ahead = (bands[0].centre - shins).dot(forward);
-    if (bands[0].area >= kFeetAreaOverShins * bands[1].area && std::abs(ahead) >= kFeetAheadMin * h) {
+    const bool feet_shown = bands[0].area >= kFeetAreaOverShins * bands[1].area || !(bands[0].area > 0);
+    if (feet_shown && std::abs(ahead) >= kFeetAheadMin * h) {
       if (ahead < 0) forward = -forward;
       frame.forward_source = "feet";
     } else {

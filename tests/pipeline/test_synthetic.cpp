@@ -371,6 +371,30 @@ TEST(Synthetic, CartoonFeetOverThickShinsFaceForward) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, FeetTornByHolesInBothSolesFaceForward) {
+  // An adult A-pose with its thighs pressed together and holes of 3.3 % of the stature in
+  // both soles (shells and specks besides): the feet's section 2 % up no longer closes
+  // (area 0), so the area test failed, though the feet lay 3.7 % of the stature ahead,
+  // and the shanks decided: they leaned 0.6 % of the stature the wrong way, and the body
+  // faced backwards (14.9 % mean core, 1.15 % swap-free). An open feet section now
+  // leaves the facing to the feet's offset, as sections open on both bands did.
+  ArchiveOptions archive;
+  archive.seed = 132;
+  archive.count = 40;
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 1.0f;
+  archive.body.touch = Touch::HandsOnThighs;
+  archive.body.thigh_contact = 1.0f;
+  archive.gen.target_triangles = 30000;
+  archive.gen.artefacts = parse_artefacts("holes,shells,specks");
+  archive.random_frame = true;
+  const SyntheticBody body = generate_archive_body(archive, 39);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f);
+  EXPECT_EQ(r.frame.forward_source, "feet");
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 TEST(Synthetic, CartoonHandsHangingLowAreNoSupports) {
   // A cartoon with arms of 0.36 of its stature, hanging, and short legs whose knees are
   // pressed together: its hands hang to 15 % of the stature, where the slices first cut
