@@ -346,6 +346,27 @@ TEST(Synthetic, FeetCutOffUnderASkirtFaceForwardFromTheLegsInside) {
   expect_facing_without_soles(200, 216, skirt, "shanks");
 }
 
+// The archive `gen --count 40 --tris 30000 --random-frame --seed S` generates (its other
+// options set by the caller), for tests that take one body of it.
+ArchiveOptions archive_40(uint64_t seed) {
+  ArchiveOptions archive;
+  archive.seed = seed;
+  archive.count = 40;
+  archive.gen.target_triangles = 30000;
+  archive.random_frame = true;
+  return archive;
+}
+
+// Body `index` of `archive` faces forward, as its feet say, and reads within 2.5 % of the
+// stature on mean.
+void expect_facing_from_feet(const ArchiveOptions& archive, uint32_t index) {
+  const SyntheticBody body = generate_archive_body(archive, index);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f);
+  EXPECT_EQ(r.frame.forward_source, "feet");
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 TEST(Synthetic, CartoonFeetOverThickShinsFaceForward) {
   // A cartoon with thick shins and small feet (0.1 of its stature long) whose knees are
   // pressed together: its feet's section has only 1.2 times the shins', under the 1.5 that
@@ -354,21 +375,13 @@ TEST(Synthetic, CartoonFeetOverThickShinsFaceForward) {
   // ahead of the ankles and the wrong way: it came out facing backwards, left and right
   // swapped (20 % mean core of the diagonal, 1.18 % swap-free). Where the shanks lean
   // that little and the lowest section is no stub (at least the shins'), the feet decide.
-  ArchiveOptions archive;
-  archive.seed = 100;
-  archive.count = 40;
+  ArchiveOptions archive = archive_40(100);
   archive.body.cartoon = true;
   archive.body.trait_probability = 0.4f;
   archive.body.touch = Touch::ElbowsOnWaist;
   archive.body.knees_together = true;
   archive.body.thigh_contact = 0.3f;
-  archive.gen.target_triangles = 30000;
-  archive.random_frame = true;
-  const SyntheticBody body = generate_archive_body(archive, 38);
-  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-  EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f);
-  EXPECT_EQ(r.frame.forward_source, "feet");
-  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+  expect_facing_from_feet(archive, 38);
 }
 
 TEST(Synthetic, FeetTornByHolesInBothSolesFaceForward) {
@@ -378,21 +391,13 @@ TEST(Synthetic, FeetTornByHolesInBothSolesFaceForward) {
   // and the shanks decided: they leaned 0.6 % of the stature the wrong way, and the body
   // faced backwards (14.9 % mean core, 1.15 % swap-free). An open feet section now
   // leaves the facing to the feet's offset, as sections open on both bands did.
-  ArchiveOptions archive;
-  archive.seed = 132;
-  archive.count = 40;
+  ArchiveOptions archive = archive_40(132);
   archive.body.cartoon = true;
   archive.body.trait_probability = 1.0f;
   archive.body.touch = Touch::HandsOnThighs;
   archive.body.thigh_contact = 1.0f;
-  archive.gen.target_triangles = 30000;
   archive.gen.artefacts = parse_artefacts("holes,shells,specks");
-  archive.random_frame = true;
-  const SyntheticBody body = generate_archive_body(archive, 39);
-  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-  EXPECT_GT(r.frame.forward.dot(body.forward), 0.9f);
-  EXPECT_EQ(r.frame.forward_source, "feet");
-  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+  expect_facing_from_feet(archive, 39);
 }
 
 TEST(Synthetic, CartoonHandsHangingLowAreNoSupports) {
@@ -402,17 +407,13 @@ TEST(Synthetic, CartoonHandsHangingLowAreNoSupports) {
   // than an arm's. Both arms counted as supports "at the floor" (born under 0.2 of the
   // stature) as large as a leg, and the body was refused as "4 separate supports at the
   // floor, not two legs". Supports now start within 0.05 of the stature of the lowest.
-  ArchiveOptions archive;
-  archive.seed = 131;
-  archive.count = 40;
+  ArchiveOptions archive = archive_40(131);
   archive.body.pose = Pose::Down;
   archive.body.cartoon = true;
   archive.body.hair = Hair::Ponytail;
   archive.body.knees_together = true;
   archive.body.trait_probability = 0.6f;
-  archive.gen.target_triangles = 30000;
   archive.gen.artefacts = parse_artefacts("noise,holes,uneven_density");
-  archive.random_frame = true;
   const SyntheticBody body = generate_archive_body(archive, 9);
   const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
   EXPECT_EQ(r.segmentation.crotch_source, "slices");
@@ -1016,13 +1017,9 @@ TEST(Synthetic, ThighsPressedTooTightToDipAreReadWhereTheyPart) {
   // diagonal off). The run now goes on over such shallow planes where a deeper plane or
   // one parted into two thighs follows within 0.1 of the stature: 1.12 %, worst 1.50 %,
   // those three 0.90-1.06 %. Measured 2026-12-24.
-  ArchiveOptions archive;
-  archive.seed = 94;
-  archive.count = 40;
+  ArchiveOptions archive = archive_40(94);
   archive.body.trait_probability = 1.0f;
   archive.body.touch = Touch::HandsOnThighs;
-  archive.gen.target_triangles = 30000;
-  archive.random_frame = true;
   ArchiveOptions apart = archive;
   archive.body.thigh_contact = 0.4f;
   for (uint32_t index : {5u, 21u, 34u}) {
@@ -1041,15 +1038,11 @@ TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
   // diagonal, the archive 1.39 % with both). The verdict now takes any dip between the
   // legs, and a shallow plane stays in the run when a deeper or parted one follows within
   // 0.1 of the stature: 0.96 and 1.07 %, the archive 1.17 %. Measured 2026-12-25.
-  ArchiveOptions archive;
-  archive.seed = 98;
-  archive.count = 40;
+  ArchiveOptions archive = archive_40(98);
   archive.body.pose = Pose::A;
   archive.body.trait_probability = 0.5f;
   archive.body.hair = Hair::Ponytail;
-  archive.gen.target_triangles = 30000;
   archive.gen.artefacts = parse_artefacts("skirt,holes,noise");
-  archive.random_frame = true;
   ArchiveOptions apart = archive;
   archive.body.thigh_contact = 0.7f;
   for (uint32_t index : {0u, 22u}) {
