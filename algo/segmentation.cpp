@@ -355,10 +355,10 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint
 
 // The run of two-thigh sections over the legs' join (see kPressedDip).
 struct TwoThighs {
-  // The plane above the run's deepest dip beyond kThighReach over the join (a parted
-  // plane's counts as deepest; the highest of equals). kNone where the run is shorter than
-  // kMinPressedRun or reaches the last plane, or that dip is not kPressedRise deeper than
-  // the shallowest below it.
+  // The plane above the run's deepest dip beyond the knees' reach over the join (kThighReach,
+  // scaled for short legs; a parted plane's counts as deepest wherever it lies, the highest
+  // of equals). kNone where the run is shorter than kMinPressedRun or reaches the last
+  // plane, or that dip is not kPressedRise deeper than the shallowest below it.
   uint32_t crotch = kNone;
   // The first plane over the join that is not two thighs (where a skirt's hem round
   // pressed thighs stops them, for one); kNone for a join at kNone.
@@ -397,9 +397,9 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
       side_area[(region.centroid - m).dot(u) > 0] += region.area;
     }
     if (!largest) break;
+    const float smaller = std::min(side_area[0], side_area[1]);
     const bool parted =
-        std::min(side_area[0], side_area[1]) >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]) &&
-        std::min(side_area[0], side_area[1]) >= below.leg_area;
+        smaller >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]) && smaller >= below.leg_area;
     const Loop& outline = run.planes[k].loops[largest->loops[0]];
     const float dip = parted            ? std::numeric_limits<float>::infinity()
                       : outline.gap_closed ? kTorn
