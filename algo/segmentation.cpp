@@ -182,24 +182,43 @@ constexpr float kContactOffset = 0.06f;
 // clothing shell on a T-pose, which the lateral sweep reads.
 constexpr float kMinHangingArmSpan = 0.25f;
 
+// A piece below a contact is the same limb's hand or forearm: its mean section is at most
+// this many times the arm's above the contact. Measured 2026-12-25 (archives of hands on
+// thighs and elbows on the waist, 130 bodies with artefacts): hands 0.27-0.56 of the arm
+// above, forearms 0.59-0.71. A cartoon's pigtail whose tip rests on its shoulder is no arm
+// above a contact: the arm below it measured 14 times its section.
+constexpr float kMaxPieceOverArm = 2.0f;
+
+// Mean area of the sections of component c over its life (its merged branches' included).
+float mean_section(const SweepRun& run, uint32_t c) {
+  const SweepComponent& comp = run.sweep.components[c];
+  const uint32_t end = comp.merge_plane == kNone ? run.spacing.count : comp.merge_plane;
+  double area = 0;
+  for (uint32_t k = comp.birth_plane; k < end; ++k) area += run.family_area(k, c);
+  return end > comp.birth_plane ? static_cast<float>(area / (end - comp.birth_plane)) : 0.0f;
+}
+
 // The component that merged into the part arm component `arm` split off from, within
 // kContactReach below the split, whose last section lies nearest under the arm's first
-// (within kContactOffset) and that lived two planes or more (not a crumb of the contact
-// torn off by a hole); kNone for an arm without such a piece. In a sweep with splits,
-// also for an arm born free: a hole right above the contact can take the arm's sections
-// there, and the arm is born again above it rather than split off.
+// (within kContactOffset), that lived two planes or more (not a crumb of the contact torn
+// off by a hole) and is not thicker than the arm (kMaxPieceOverArm); kNone for an arm
+// without such a piece. In a sweep with splits, also for an arm born free: a hole right
+// above the contact can take the arm's sections there, and the arm is born again above it
+// rather than split off.
 uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
   const auto& comps = run.sweep.components;
   const SweepComponent& a = comps[arm];
   if (a.split_from == kNone && !run.sweep_options.splits) return kNone;
   const uint32_t reach = run.planes_over(kContactReach);
   const uint32_t touched = a.split_from == kNone ? kNone : run.sweep.owner(a.split_from, a.birth_plane);
+  const float thickest = kMaxPieceOverArm * mean_section(run, arm);
   uint32_t best = kNone;
   float best_offset = kContactOffset * run.stature;
   for (uint32_t c = 0; c < comps.size(); ++c) {
     const SweepComponent& p = comps[c];
     if (c == arm || p.merge_plane == kNone || p.merge_plane > a.birth_plane || p.merge_plane + reach < a.birth_plane ||
-        p.merge_plane < p.birth_plane + 2 || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched))
+        p.merge_plane < p.birth_plane + 2 || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched) ||
+        mean_section(run, c) > thickest)
       continue;
     run.for_family(p.merge_plane - 1, c, [&](const Region& r) {
       const float offset = (r.centroid - a.birth_centroid).norm();

@@ -1082,6 +1082,28 @@ TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
       }
 }
 
+TEST(Synthetic, PigtailRestingOnTheShoulderIsNoArmAboveAContact) {
+  // A cartoon (head 0.27 of its stature, neck 0.02) whose pigtails hang 0.1 of its stature
+  // to rest on its shoulders, arms hanging: each pigtail split off the shoulder as an arm
+  // does above a hand resting on a thigh, and the arm below was taken for its piece below
+  // the contact. The armpits were read at 82.5 % of the stature, where the pigtails leave
+  // the head: neck, chest and shoulders 17-21 % of the stature off. A piece below a contact
+  // is now at most twice as thick as the limb above it (this arm: 14 times the pigtail).
+  ArchiveOptions archive = archive_40(155);
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 0.8f;
+  archive.body.hair = Hair::Pigtails;
+  archive.body.thigh_contact = 0.3f;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.6f;
+  SyntheticBody body = generate_archive_body(archive, 33);
+  weld_and_clean(body.mesh, LoadOptions{});  // its duplicated vertices, as the loader does
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  for (Joint j : {Joint::Neck, Joint::Chest, Joint::LeftShoulder, Joint::RightShoulder})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);
+}
+
 TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
   // `extract --debug`: labels.ply carries every vertex's part (and its colour), and
   // slice_profile.json the loop counts and region areas of every plane and the critical
