@@ -1009,11 +1009,13 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
     const Vec3& p = mesh.positions[v];
     uint8_t& label = seg.vertex_part[v];
     if (label == kNoPart) return;
+    // The legs split before the contacts: a hand resting on its thigh at the legs' join is
+    // its own side's leg only after the split.
+    if (p.z() >= legs_split_z && (label == static_cast<uint8_t>(Part::LeftLeg) || label == static_cast<uint8_t>(Part::RightLeg)))
+      label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     for (const std::optional<Contact>& c : contact)
       if (c && c->takes(p, label)) label = c->arm;
     if (!reading.crotch_ok() && p.z() < seg.crotch_z) label = static_cast<uint8_t>(leg_part(side_of(p.x())));
-    if (p.z() >= legs_split_z && (label == static_cast<uint8_t>(Part::LeftLeg) || label == static_cast<uint8_t>(Part::RightLeg)))
-      label = static_cast<uint8_t>(leg_part(side_of(p.x())));
     if (label == static_cast<uint8_t>(Part::Torso))
       if (const std::optional<int> side = lateral_arm(p.x(), p.z())) label = static_cast<uint8_t>(arm_part(*side));
   });

@@ -1104,6 +1104,41 @@ TEST(Synthetic, PigtailRestingOnTheShoulderIsNoArmAboveAContact) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
 }
 
+TEST(Synthetic, HandOnTheThighAtTheLegsJoinStaysOnTheArm) {
+  // Hands resting on the thighs at the height where the legs join: the plane there held
+  // the legs, the hips and both hands in one region, labelled the right leg until the
+  // legs were split at the mirror plane, and the left hand's contact, read before that
+  // split, takes only from its own side's leg. The left leg's part took in the hand, its
+  // skeleton ran across to it, and the left hip was placed beside the wrist (10.8-15.3 %
+  // of stature off, the pelvis 4.6-7.8 %). The legs are now split first.
+  struct Case {
+    uint64_t archive_seed;
+    uint32_t index;
+  };
+  for (const Case& c : {Case{154, 33}, Case{132, 24}, Case{132, 29}}) {
+    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+    ArchiveOptions archive = archive_40(c.archive_seed);
+    archive.body.cartoon = true;
+    archive.body.touch = Touch::HandsOnThighs;
+    if (c.archive_seed == 154) {
+      archive.body.pose = Pose::Down;
+      archive.body.hair = Hair::Ponytail;
+      archive.body.trait_probability = 0.5f;
+      archive.gen.artefacts = parse_artefacts("holes,noise,shells,uneven_density");
+    } else {
+      archive.body.trait_probability = 1.0f;
+      archive.body.thigh_contact = 1.0f;
+      archive.gen.artefacts = parse_artefacts("holes,shells,specks");
+    }
+    const SyntheticBody body = generate_archive_body(archive, c.index);
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_TRUE(warned(r, "touches the body"));
+    for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+    EXPECT_GE(label_agreement(body, r), 0.94);
+  }
+}
+
 TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
   // `extract --debug`: labels.ply carries every vertex's part (and its colour), and
   // slice_profile.json the loop counts and region areas of every plane and the critical
