@@ -36,6 +36,7 @@ struct SweepRun {
   LevelSpacing spacing;
   float stature = 0;  // the scale the thresholds are fractions of
   std::vector<PlaneSection> planes;
+  bool inner = false;  // the planes' inner shells (CrossSectionOptions::inner)
   SweepOptions sweep_options;
   Sweep sweep;
   uint32_t plane_of(float value) const {
@@ -122,6 +123,7 @@ SweepRun sweep_along(const Mesh& mesh, const LevelSetEngine& engine, const Vec3&
   run.spacing.count = count;
   const LevelSets sets = engine.compute(LevelSetQuery::slices(mesh, dir, run.spacing));
   run.planes = build_cross_sections(sets, PlaneBasis::for_direction(dir), scale, opt);
+  run.inner = opt.inner;
   // A section lost to a hole is bridged across planes as far as the widest hole the gap
   // closing accepts within a plane (an armpit hole can empty 7 % of stature of planes).
   run.sweep_options.bridged_planes = static_cast<uint32_t>(opt.max_hole * scale / run.spacing.step);
@@ -331,27 +333,31 @@ constexpr float kGarmentAreaRatio = 1.5f;
 
 // Legs a and b on the plane below `join`, the first where they share a component: their
 // sections' centres, and a leg's size for the tests over the join (half the smaller leg's
-// cross-section).
+// cross-section). On a plane above their join (`join` a crotch read over pressed thighs)
+// both are one section: its centre twice, and a quarter of it (half a thigh).
 struct LegsBelowJoin {
   Vec2 a, b;
   float leg_area = 0;
 };
 LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join) {
   const uint32_t k = join - 1, owner_a = run.sweep.owner(a, k), owner_b = run.sweep.owner(b, k);
+  const float area_a = run.family_area(k, owner_a);
   return {run.family_section(k, owner_a).centre, run.family_section(k, owner_b).centre,
-          0.5f * std::min(run.family_area(k, owner_a), run.family_area(k, owner_b))};
+          owner_a == owner_b ? 0.25f * area_a : 0.5f * std::min(area_a, run.family_area(k, owner_b))};
 }
 
-// True when, on plane k where legs a and b first share a component or on one of the
-// `above` planes over it, their region is an outer loop around at least two loops of a
-// leg's size (half the smaller leg's cross-section on the plane below k), or around one of
-// two legs' size (the whole section below) that it is kGarmentAreaRatio larger than and
-// that dips between the legs' centres below k (by any depth: thighs pressed tight fill the
-// groove): a skirt or coat hanging around the legs, not the crotch. Planes above: knees or
-// thighs pressed together join the legs below a skirt's hem.
-bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint32_t above) {
-  if (k == 0 || k == kNone) return false;
-  const LegsBelowJoin legs = legs_below_join(run, a, b, k);
+// True when, on plane k (the crotch read: where legs a and b join, or above it over
+// pressed thighs or a hole) or on one of the `above` planes over it, their region is an
+// outer loop around at least two loops of a leg's size (legs_below_join on k), or around
+// one of two legs' size that it is kGarmentAreaRatio larger than and that dips between the
+// legs' centres below `join` (by any depth: thighs pressed tight fill the groove; over
+// pressed thighs the plane below k holds both legs in one section, one centre): a skirt or
+// coat hanging around the legs, not the crotch. Planes above: knees or thighs pressed
+// together join the legs below a skirt's hem.
+bool legs_enclosed(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t k, uint32_t above) {
+  if (k == kNone) return false;
+  const LegsBelowJoin centres = legs_below_join(run, a, b, join);
+  const float leg_area = legs_below_join(run, a, b, k).leg_area;
   bool enclosed = false;
   for (uint32_t q = k; q <= std::min(k + above, run.spacing.count - 1) && !enclosed; ++q) {
     const PlaneSection& plane = run.planes[q];
@@ -361,10 +367,10 @@ bool legs_enclosed(const SweepRun& run, uint32_t k, uint32_t a, uint32_t b, uint
       bool pressed = false;
       for (size_t i = 1; i < region.loops.size(); ++i) {
         const Loop& loop = plane.loops[region.loops[i]];
-        if (loop.area <= legs.leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
+        if (loop.area <= leg_area || !point_in_polygon(outer.points, loop.centroid)) continue;
         ++inside;
-        pressed = pressed || (loop.area >= 4 * legs.leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
-                              pressed_dip(loop.points, legs.a, legs.b) > 0);
+        pressed = pressed || (loop.area >= 4 * leg_area && outer.area >= kGarmentAreaRatio * loop.area &&
+                              pressed_dip(loop.points, centres.a, centres.b) > 0);
       }
       enclosed = enclosed || inside >= 2 || pressed;
     });
@@ -532,10 +538,16 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
     return r;
   }
   // Legs that meet as two loops inside a third (a skirt or coat hanging around them) have
-  // not met at the crotch but at the garment's hem. Pressed thighs go on up to it.
+  // not met at the crotch but at the garment's hem. Pressed thighs go on up to it. Not
+  // asked again inside the garment (the inner shells): the loops left around the legs
+  // there are clothes overlapping the skin, round the hips and the hands resting on them,
+  // 1.6-2.8 times the section they hold (measured 2026-12-25 on 12 bodies with skirts,
+  // hands on their thighs and knees or thighs pressed together), as a skirt's hem round
+  // pressed thighs is (2.2-2.9).
   const uint32_t hem =
       r.thighs_pressed || thighs.end == kNone || thighs.end < r.crotch_plane ? 0 : thighs.end - r.crotch_plane;
-  if (legs_enclosed(run, r.crotch_plane, a, b, std::max(run.planes_over(kThighReach), hem))) {
+  if (!run.inner &&
+      legs_enclosed(run, a, b, r.legs_join_plane, r.crotch_plane, std::max(run.planes_over(kThighReach), hem))) {
     r.problem = "the legs meet at " + std::to_string(static_cast<int>(std::lround(100 * height))) +
                 " % of the stature inside an enclosing shell";
     r.garment_possible = true;

@@ -1052,6 +1052,33 @@ TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
   }
 }
 
+TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
+  // Knees together and thighs pressed over their whole length under a skirt whose hem
+  // hangs below the crotch (A-poses, every trait): the legs join at the knees and their
+  // one section runs up to the hem, where the crotch was read (36.5-37.5 % of the stature;
+  // pelvis 11 %, hips 9 % of it off). The garment verdict measured the legs on the plane
+  // below that crotch, which holds both in one section: their centres coincided, and the
+  // thighs inside the skirt showed no dip. It measures them below their join now.
+  ArchiveOptions archive = archive_40(156);
+  archive.gen.target_triangles = 20000;
+  archive.body.pose = Pose::A;
+  archive.body.trait_probability = 1.0f;
+  archive.body.thigh_contact = 1.0f;
+  archive.body.knees_together = true;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.5f;
+  for (uint32_t index : {13u, 38u}) {
+    SCOPED_TRACE("body " + std::to_string(index));
+    SyntheticBody body = generate_archive_body(archive, index);
+    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+    for (Joint j : {Joint::LeftHip, Joint::RightHip})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+    EXPECT_LT(mean_joint_error(body, r), 0.02f);
+  }
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
