@@ -408,6 +408,7 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   uint32_t torn = 0;
   std::vector<float> dips;
   uint32_t pending = 0;  // planes from a shallow one on that no deeper or parted one followed
+  float thigh = 0;       // the largest smaller side of the parted planes so far
   for (uint32_t k = join; k < run.spacing.count; ++k) {
     const Region* largest = nullptr;
     float side_area[2] = {0, 0};
@@ -423,8 +424,12 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     }
     if (!largest) break;
     const float smaller = std::min(side_area[0], side_area[1]);
-    const bool parted =
-        smaller >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]) && smaller >= below.leg_area;
+    // Thighs thicken up to the crotch: sides under half of those of a parted plane below
+    // are no thighs (two scraps of a chest torn by holes or clothing rims, over legs that
+    // parted lower).
+    const bool parted = smaller >= kMinThighAreaRatio * std::max(side_area[0], side_area[1]) &&
+                        smaller >= below.leg_area && smaller >= 0.5f * thigh;
+    if (parted) thigh = std::max(thigh, smaller);
     const Loop& outline = run.planes[k].loops[largest->loops[0]];
     const float dip = parted            ? std::numeric_limits<float>::infinity()
                       : outline.gap_closed ? kTorn

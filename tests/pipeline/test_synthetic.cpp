@@ -1052,6 +1052,28 @@ TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
   }
 }
 
+TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
+  // Knees together, elbows on the waist, clothing shells: over the thighs, parted from the
+  // knees up to a hole at the crotch, the clothing shells and the elbows' contact tear the
+  // chest's section on a few planes (60-65 % of the stature), and one of them came apart
+  // into two scraps each over half a shin's section. That plane counted as the thighs parted, confirmed the pelvis's
+  // fading dip below it, and the crotch was read there, at 65 % of the stature (pelvis 17 %
+  // of it off). Thighs thicken up to the crotch: a parted plane's sides must now be at
+  // least half those of the parted planes below it.
+  ArchiveOptions archive = archive_40(164);
+  archive.body.pose = Pose::Down;
+  archive.body.trait_probability = 0.8f;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.body.knees_together = true;
+  archive.body.hair = Hair::Pigtails;
+  archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
+  const SyntheticBody body = generate_archive_body(archive, 7);
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_TRUE(warned(r, "legs touch"));
+  for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
+}
+
 TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
   // Knees together and thighs pressed over their whole length under a skirt whose hem
   // hangs below the crotch (A-poses, every trait): the legs join at the knees and their
