@@ -601,6 +601,13 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
 // decides for both. An asymmetric pose (one arm hanging, one raised) differs by more.
 constexpr float kMirroredArmsDegrees = 10.0f;
 
+// Mirrored hanging arms leave the trunk at one height, give or take a shrug (measured
+// 2026-12-25 over 614 bodies of 26 sets and archives and the real models: at most 0.04 of
+// the stature apart, 0.02 for 99 %). An armpit this much lower than its twin's was cut
+// where an upper arm pressed along the chest leaves it, at an elbow resting on the waist
+// (0.13 lower on the two such bodies found).
+constexpr float kMaxArmpitSkew = 0.06f;
+
 // Distance from the mirror plane of arm component c's inner edge on the highest plane
 // below its armpit where it has a section: the armpit crease, where the horizontal cut
 // found the arm free of the trunk.
@@ -957,6 +964,14 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       seg.arm_method[side] = ArmMethod::Raised;
       seg.shoulder_boundary_x[side] = -seg.shoulder_boundary_x[other];
     }
+  }
+
+  // An armpit kMaxArmpitSkew below its mirrored twin's takes the twin's height: the
+  // shoulder then sits over the arm's top, not at the elbow.
+  if (mirrored && seg.arm_method[kLeft] == ArmMethod::Vertical && seg.arm_method[kRight] == ArmMethod::Vertical) {
+    const float top = std::max(seg.armpit_z[kLeft], seg.armpit_z[kRight]);
+    for (int side : {kLeft, kRight})
+      if (top - seg.armpit_z[side] > kMaxArmpitSkew * stature) seg.armpit_z[side] = top;
   }
 
   // Where a lateral (T-pose) or raised arm is: beyond its shoulder boundary; a T-pose arm

@@ -1052,6 +1052,40 @@ TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
   }
 }
 
+TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
+  // Arms hanging with the elbows on the waist, where the chest's section is torn (clothing
+  // shells, holes): one upper arm stayed in the trunk's section down to the elbow, no plane
+  // cut it off, and its armpit was read at the elbow, 0.13 of the stature below its
+  // twin's: that shoulder 11-16 % of the stature low. Mirrored hanging arms leave the trunk
+  // at one height (measured over 614 bodies: at most 0.04 apart); the lower armpit takes
+  // its twin's.
+  struct Case {
+    uint64_t archive_seed;
+    uint32_t index;
+  };
+  for (const Case& c : {Case{79, 10}, Case{164, 7}}) {
+    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+    ArchiveOptions archive = archive_40(c.archive_seed);
+    archive.body.pose = Pose::Down;
+    archive.body.touch = Touch::ElbowsOnWaist;
+    if (c.archive_seed == 79) {
+      archive.gen.artefacts = Artefacts::all();
+      archive.artefact_probability = 0.5f;
+    } else {
+      archive.body.trait_probability = 0.8f;
+      archive.body.knees_together = true;
+      archive.body.hair = Hair::Pigtails;
+      archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
+    }
+    SyntheticBody body = generate_archive_body(archive, c.index);
+    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.01f * r.frame.stature);
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
+  }
+}
+
 TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
   // Knees together, elbows on the waist, clothing shells: over the thighs, parted from the
   // knees up to a hole at the crotch, the clothing shells and the elbows' contact tear the
