@@ -382,8 +382,11 @@ bool legs_enclosed(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, u
 struct TwoThighs {
   // The plane above the run's deepest dip beyond the knees' reach over the join (kThighReach,
   // scaled for short legs; a parted plane's counts as deepest wherever it lies, the highest
-  // of equals). kNone where the run is shorter than kMinPressedRun or reaches the last
-  // plane, or that dip is not kPressedRise deeper than the shallowest below it.
+  // of equals), or the first plane of a torn stretch beyond it that holds a hole at the
+  // crotch. Failing that dip being kPressedRise deeper than the shallowest below it, the
+  // first plane of a torn stretch that ends the run over a groove still kPressedDip deep.
+  // kNone where the run is shorter than kMinPressedRun or reaches the last plane, or
+  // neither holds.
   uint32_t crotch = kNone;
   // The first plane over the join that is not two thighs (where a skirt's hem round
   // pressed thighs stops them, for one); kNone for a join at kNone.
@@ -488,6 +491,15 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     out.crotch = join + static_cast<uint32_t>(hole);  // crotch_within_hole reads into it
   } else if (peak != smooth.size() && trough_below(peak) <= smooth[peak] - kPressedRise) {
     out.crotch = join + static_cast<uint32_t>(peak) + 1;
+  } else if (!any_parted) {
+    // No deeper dip beyond the knees (short legs: the knees' own dip fades all the way up
+    // their thighs), but the run ends in a torn stretch with the groove still pressed below
+    // it (kPressedDip): a hole at the crotch, over which only the pelvis's faint dip went
+    // on (shallow planes, dropped from the run).
+    size_t torn_from = smooth.size();
+    while (torn_from > 0 && std::isnan(smooth[torn_from - 1])) --torn_from;
+    if (torn_from < smooth.size() && torn_from > std::max<size_t>(knees, 1) && smooth[torn_from - 1] >= kPressedDip)
+      out.crotch = join + static_cast<uint32_t>(torn_from);
   }
   return out;
 }

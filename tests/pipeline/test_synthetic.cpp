@@ -1108,6 +1108,44 @@ TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
     EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
 }
 
+TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
+  // Cartoons with legs of 0.30-0.32 of their stature, thighs pressed together from the
+  // knees up and a hole at the crotch: the knees' dip fades all the way up such short
+  // thighs, so no deeper dip marks the crotch; the run of two-thigh sections ends in the
+  // hole's torn planes, over which only the pelvis's faint dip goes on. The crotch was read
+  // at the knees, below the plausible 20 %, and placed by proportions (hips 13-15 % of the
+  // stature off). A run that ends in a torn stretch with the groove still pressed below
+  // it now reads the crotch in the hole.
+  struct Case {
+    uint64_t archive_seed;
+    uint32_t index;
+  };
+  for (const Case& c : {Case{170, 35}, Case{81, 0}}) {
+    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+    ArchiveOptions archive = archive_40(c.archive_seed);
+    archive.body.cartoon = true;
+    archive.body.hair = Hair::Pigtails;
+    archive.gen.artefacts = Artefacts::all();
+    if (c.archive_seed == 170) {
+      archive.body.pose = Pose::T;
+      archive.body.trait_probability = 0.8f;
+      archive.body.thigh_contact = 0.5f;
+      archive.artefact_probability = 0.6f;
+    } else {
+      archive.body.trait_probability = 0.5f;
+      archive.body.touch = Touch::HandsOnThighs;
+      archive.body.thigh_contact = 0.6f;
+      archive.artefact_probability = 0.5f;
+    }
+    SyntheticBody body = generate_archive_body(archive, c.index);
+    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
+    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    EXPECT_NE(r.segmentation.crotch_source, "proportions");
+    for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+  }
+}
+
 TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
   // Knees together and thighs pressed over their whole length under a skirt whose hem
   // hangs below the crotch (A-poses, every trait): the legs join at the knees and their
