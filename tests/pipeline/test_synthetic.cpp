@@ -357,6 +357,26 @@ ArchiveOptions archive_40(uint64_t seed) {
   return archive;
 }
 
+// One body of an archive: the archive's seed and the body's index.
+struct ArchiveBody {
+  uint64_t archive_seed;
+  uint32_t index;
+  std::string name() const { return "archive " + std::to_string(archive_seed) + " body " + std::to_string(index); }
+};
+
+// Body `index` of `archive` as the loader gives it (duplicated vertices welded), and its
+// extraction on the TBB backend.
+struct ExtractedBody {
+  SyntheticBody body;
+  ExtractResult result;
+};
+ExtractedBody extract_welded(const ArchiveOptions& archive, uint32_t index) {
+  ExtractedBody out{generate_archive_body(archive, index), {}};
+  weld_and_clean(out.body.mesh, LoadOptions{});
+  out.result = extract_skeleton(out.body.mesh, test::tbb_engine());
+  return out;
+}
+
 // Body `index` of `archive` faces forward, as its feet say, and reads within 2.5 % of the
 // stature on mean.
 void expect_facing_from_feet(const ArchiveOptions& archive, uint32_t index) {
@@ -1059,12 +1079,8 @@ TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
   // twin's: that shoulder 11-16 % of the stature low. Mirrored hanging arms leave the trunk
   // at one height (measured over 614 bodies: at most 0.04 apart); the lower armpit takes
   // its twin's.
-  struct Case {
-    uint64_t archive_seed;
-    uint32_t index;
-  };
-  for (const Case& c : {Case{79, 10}, Case{164, 7}}) {
-    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+  for (const ArchiveBody& c : {ArchiveBody{79, 10}, ArchiveBody{164, 7}}) {
+    SCOPED_TRACE(c.name());
     ArchiveOptions archive = archive_40(c.archive_seed);
     archive.body.pose = Pose::Down;
     archive.body.touch = Touch::ElbowsOnWaist;
@@ -1077,9 +1093,7 @@ TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
       archive.body.hair = Hair::Pigtails;
       archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
     }
-    SyntheticBody body = generate_archive_body(archive, c.index);
-    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    const auto [body, r] = extract_welded(archive, c.index);
     EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.01f * r.frame.stature);
     for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
@@ -1116,12 +1130,8 @@ TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
   // at the knees, below the plausible 20 %, and placed by proportions (hips 13-15 % of the
   // stature off). A run that ends in a torn stretch with the groove still pressed below
   // it now reads the crotch in the hole.
-  struct Case {
-    uint64_t archive_seed;
-    uint32_t index;
-  };
-  for (const Case& c : {Case{170, 35}, Case{81, 0}}) {
-    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+  for (const ArchiveBody& c : {ArchiveBody{170, 35}, ArchiveBody{81, 0}}) {
+    SCOPED_TRACE(c.name());
     ArchiveOptions archive = archive_40(c.archive_seed);
     archive.body.cartoon = true;
     archive.body.hair = Hair::Pigtails;
@@ -1137,9 +1147,7 @@ TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
       archive.body.thigh_contact = 0.6f;
       archive.artefact_probability = 0.5f;
     }
-    SyntheticBody body = generate_archive_body(archive, c.index);
-    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    const auto [body, r] = extract_welded(archive, c.index);
     EXPECT_NE(r.segmentation.crotch_source, "proportions");
     for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
@@ -1163,9 +1171,7 @@ TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
   archive.artefact_probability = 0.5f;
   for (uint32_t index : {13u, 38u}) {
     SCOPED_TRACE("body " + std::to_string(index));
-    SyntheticBody body = generate_archive_body(archive, index);
-    weld_and_clean(body.mesh, LoadOptions{});  // duplicated vertices, as the loader does
-    const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+    const auto [body, r] = extract_welded(archive, index);
     EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
     for (Joint j : {Joint::LeftHip, Joint::RightHip})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
@@ -1217,9 +1223,7 @@ TEST(Synthetic, PigtailRestingOnTheShoulderIsNoArmAboveAContact) {
   archive.body.thigh_contact = 0.3f;
   archive.gen.artefacts = Artefacts::all();
   archive.artefact_probability = 0.6f;
-  SyntheticBody body = generate_archive_body(archive, 33);
-  weld_and_clean(body.mesh, LoadOptions{});  // its duplicated vertices, as the loader does
-  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  const auto [body, r] = extract_welded(archive, 33);
   for (Joint j : {Joint::Neck, Joint::Chest, Joint::LeftShoulder, Joint::RightShoulder})
     EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
   EXPECT_LT(mean_joint_error(body, r), 0.025f);
@@ -1232,12 +1236,8 @@ TEST(Synthetic, HandOnTheThighAtTheLegsJoinStaysOnTheArm) {
   // split, takes only from its own side's leg. The left leg's part took in the hand, its
   // skeleton ran across to it, and the left hip was placed beside the wrist (10.8-15.3 %
   // of stature off, the pelvis 4.6-7.8 %). The legs are now split first.
-  struct Case {
-    uint64_t archive_seed;
-    uint32_t index;
-  };
-  for (const Case& c : {Case{154, 33}, Case{132, 24}, Case{132, 29}}) {
-    SCOPED_TRACE("archive " + std::to_string(c.archive_seed) + " body " + std::to_string(c.index));
+  for (const ArchiveBody& c : {ArchiveBody{154, 33}, ArchiveBody{132, 24}, ArchiveBody{132, 29}}) {
+    SCOPED_TRACE(c.name());
     ArchiveOptions archive = archive_40(c.archive_seed);
     archive.body.cartoon = true;
     archive.body.touch = Touch::HandsOnThighs;
