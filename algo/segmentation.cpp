@@ -185,9 +185,9 @@ constexpr float kContactOffset = 0.06f;
 constexpr float kMinHangingArmSpan = 0.25f;
 
 // A piece below a contact is the same limb's hand or forearm: its mean section is at most
-// this many times the arm's above the contact. Measured 2026-12-25 (archives of hands on
-// thighs and elbows on the waist, 130 bodies with artefacts): hands 0.27-0.56 of the arm
-// above, forearms 0.59-0.71. A cartoon's pigtail whose tip rests on its shoulder is no arm
+// this many times the arm's above the contact. Measured 2026-12-25 (180 bodies of five
+// archives with hands on thighs or elbows on the waist, and artefacts): hands 0.27-0.56 of
+// the arm above, forearms 0.59-0.71. A cartoon's pigtail whose tip rests on its shoulder is no arm
 // above a contact: the arm below it measured 14 times its section.
 constexpr float kMaxPieceOverArm = 2.0f;
 
