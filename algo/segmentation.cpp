@@ -187,8 +187,8 @@ constexpr float kMinHangingArmSpan = 0.25f;
 // A piece below a contact is the same limb's hand or forearm: its mean section is at most
 // this many times the arm's above the contact. Measured 2026-12-25 (180 bodies of five
 // archives with hands on thighs or elbows on the waist, and artefacts): hands 0.27-0.56 of
-// the arm above, forearms 0.59-0.71. A cartoon's pigtail whose tip rests on its shoulder is no arm
-// above a contact: the arm below it measured 14 times its section.
+// the arm above, forearms 0.59-0.71. A cartoon's pigtail whose tip rests on its shoulder
+// is no arm above a contact: the arm below it measured 14 times its section.
 constexpr float kMaxPieceOverArm = 2.0f;
 
 // Mean area of the sections of component c over its life (its merged branches' included).
@@ -355,7 +355,7 @@ LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint3
 // coat hanging around the legs, not the crotch. Planes above: knees or thighs pressed
 // together join the legs below a skirt's hem.
 bool legs_enclosed(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t k, uint32_t above) {
-  if (k == kNone) return false;
+  if (join == 0 || join == kNone || k == 0 || k == kNone) return false;
   const LegsBelowJoin centres = legs_below_join(run, a, b, join);
   const float leg_area = legs_below_join(run, a, b, k).leg_area;
   bool enclosed = false;
