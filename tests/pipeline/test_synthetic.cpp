@@ -357,12 +357,37 @@ ArchiveOptions archive_40(uint64_t seed) {
   return archive;
 }
 
-// One body of an archive: the archive's seed and the body's index.
-struct ArchiveBody {
-  uint64_t archive_seed;
-  uint32_t index;
-  std::string name() const { return "archive " + std::to_string(archive_seed) + " body " + std::to_string(index); }
-};
+// Cartoons with their hands on thighs pressed together: `gen --count 40 --tris 30000
+// --random-frame --seed 132 --cartoon --traits 1 --thigh-contact 1 --touch hands_on_thighs
+// --artefacts holes,shells,specks`.
+ArchiveOptions hands_on_pressed_thighs_archive() {
+  ArchiveOptions archive = archive_40(132);
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 1.0f;
+  archive.body.touch = Touch::HandsOnThighs;
+  archive.body.thigh_contact = 1.0f;
+  archive.gen.artefacts = parse_artefacts("holes,shells,specks");
+  return archive;
+}
+
+// Arms down, elbows on the waist, knees together: `gen --count 40 --tris 30000
+// --random-frame --seed 164 --pose down --traits 0.8 --touch elbows_on_waist
+// --knees-together --hair pigtails --artefacts holes,noise,shells,specks,uneven_density`.
+ArchiveOptions elbows_on_waist_archive() {
+  ArchiveOptions archive = archive_40(164);
+  archive.body.pose = Pose::Down;
+  archive.body.trait_probability = 0.8f;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.body.knees_together = true;
+  archive.body.hair = Hair::Pigtails;
+  archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
+  return archive;
+}
+
+// "archive S body I", for a trace.
+std::string body_name(const ArchiveOptions& archive, uint32_t index) {
+  return "archive " + std::to_string(archive.seed) + " body " + std::to_string(index);
+}
 
 // Body `index` of `archive` as the loader gives it (duplicated vertices welded), and its
 // extraction on the TBB backend.
@@ -411,13 +436,7 @@ TEST(Synthetic, FeetTornByHolesInBothSolesFaceForward) {
   // and the shanks decided: they leaned 0.6 % of the stature the wrong way, and the body
   // faced backwards (14.9 % mean core, 1.15 % swap-free). An open feet section now
   // leaves the facing to the feet's offset, as sections open on both bands did.
-  ArchiveOptions archive = archive_40(132);
-  archive.body.cartoon = true;
-  archive.body.trait_probability = 1.0f;
-  archive.body.touch = Touch::HandsOnThighs;
-  archive.body.thigh_contact = 1.0f;
-  archive.gen.artefacts = parse_artefacts("holes,shells,specks");
-  expect_facing_from_feet(archive, 39);
+  expect_facing_from_feet(hands_on_pressed_thighs_archive(), 39);
 }
 
 TEST(Synthetic, CartoonHandsHangingLowAreNoSupports) {
@@ -938,6 +957,19 @@ void check_legs_touching(uint64_t seed, RandomBodyOptions touching, const Artefa
                       generate_body(random_body_params(seed, apart_options), gen), artefacts.skirt, tolerance);
 }
 
+// The same for bodies `indices` of archive `apart` generated again with their thighs
+// pressed over `thigh_contact` of their length.
+void check_thighs_pressed(const ArchiveOptions& apart, float thigh_contact, std::initializer_list<uint32_t> indices,
+                          const LegsTouchingTolerance& tolerance) {
+  ArchiveOptions pressed = apart;
+  pressed.body.thigh_contact = thigh_contact;
+  for (uint32_t index : indices) {
+    SCOPED_TRACE("body " + std::to_string(index));
+    check_legs_touching(generate_archive_body(pressed, index), generate_archive_body(apart, index),
+                        apart.gen.artefacts.skirt, tolerance);
+  }
+}
+
 TEST(Synthetic, KneesTogetherAreReadWhereTheLegsPartAboveThem) {
   // Knees pressed together join the legs there: the crotch was read at the knees (hips
   // 20-26 % of stature off) or the legs lost their labels ("no vertices after labelling");
@@ -1040,13 +1072,7 @@ TEST(Synthetic, ThighsPressedTooTightToDipAreReadWhereTheyPart) {
   ArchiveOptions archive = archive_40(94);
   archive.body.trait_probability = 1.0f;
   archive.body.touch = Touch::HandsOnThighs;
-  ArchiveOptions apart = archive;
-  archive.body.thigh_contact = 0.4f;
-  for (uint32_t index : {5u, 21u, 34u}) {
-    SCOPED_TRACE("body " + std::to_string(index));
-    check_legs_touching(generate_archive_body(archive, index), generate_archive_body(apart, index), false,
-                        {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
-  }
+  check_thighs_pressed(archive, 0.4f, {5u, 21u, 34u}, {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
 }
 
 TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
@@ -1063,13 +1089,7 @@ TEST(Synthetic, ThighsPressedTightUnderASkirtAreFoundInsideIt) {
   archive.body.trait_probability = 0.5f;
   archive.body.hair = Hair::Ponytail;
   archive.gen.artefacts = parse_artefacts("skirt,holes,noise");
-  ArchiveOptions apart = archive;
-  archive.body.thigh_contact = 0.7f;
-  for (uint32_t index : {0u, 22u}) {
-    SCOPED_TRACE("body " + std::to_string(index));
-    check_legs_touching(generate_archive_body(archive, index), generate_archive_body(apart, index), true,
-                        {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
-  }
+  check_thighs_pressed(archive, 0.7f, {0u, 22u}, {.joints = 0.03f, .excess = 0.005f, .labels = 0.95});
 }
 
 TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
@@ -1079,21 +1099,14 @@ TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
   // twin's: that shoulder 11-16 % of the stature low. Mirrored hanging arms leave the trunk
   // at one height (measured over 614 bodies: at most 0.04 apart); the lower armpit takes
   // its twin's.
-  for (const ArchiveBody& c : {ArchiveBody{79, 10}, ArchiveBody{164, 7}}) {
-    SCOPED_TRACE(c.name());
-    ArchiveOptions archive = archive_40(c.archive_seed);
-    archive.body.pose = Pose::Down;
-    archive.body.touch = Touch::ElbowsOnWaist;
-    if (c.archive_seed == 79) {
-      archive.gen.artefacts = Artefacts::all();
-      archive.artefact_probability = 0.5f;
-    } else {
-      archive.body.trait_probability = 0.8f;
-      archive.body.knees_together = true;
-      archive.body.hair = Hair::Pigtails;
-      archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
-    }
-    const auto [body, r] = extract_welded(archive, c.index);
+  ArchiveOptions every_artefact = archive_40(79);
+  every_artefact.body.pose = Pose::Down;
+  every_artefact.body.touch = Touch::ElbowsOnWaist;
+  every_artefact.gen.artefacts = Artefacts::all();
+  every_artefact.artefact_probability = 0.5f;
+  for (const auto& [archive, index] : {std::pair{every_artefact, 10u}, std::pair{elbows_on_waist_archive(), 7u}}) {
+    SCOPED_TRACE(body_name(archive, index));
+    const auto [body, r] = extract_welded(archive, index);
     EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.01f * r.frame.stature);
     for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
@@ -1104,18 +1117,11 @@ TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
   // Knees together, elbows on the waist, clothing shells: over the thighs, parted from the
   // knees up to a hole at the crotch, the clothing shells and the elbows' contact tear the
   // chest's section on a few planes (60-65 % of the stature), and one of them came apart
-  // into two scraps each over half a shin's section. That plane counted as the thighs parted, confirmed the pelvis's
-  // fading dip below it, and the crotch was read there, at 65 % of the stature (pelvis 17 %
-  // of it off). Thighs thicken up to the crotch: a parted plane's sides must now be at
-  // least half those of the parted planes below it.
-  ArchiveOptions archive = archive_40(164);
-  archive.body.pose = Pose::Down;
-  archive.body.trait_probability = 0.8f;
-  archive.body.touch = Touch::ElbowsOnWaist;
-  archive.body.knees_together = true;
-  archive.body.hair = Hair::Pigtails;
-  archive.gen.artefacts = parse_artefacts("holes,noise,shells,specks,uneven_density");
-  const SyntheticBody body = generate_archive_body(archive, 7);
+  // into two scraps each over half a shin's section. That plane counted as the thighs
+  // parted, confirmed the pelvis's fading dip below it, and the crotch was read there, at
+  // 65 % of the stature (pelvis 17 % of it off). Thighs thicken up to the crotch: a parted
+  // plane's sides must now be at least half those of the parted planes below it.
+  const SyntheticBody body = generate_archive_body(elbows_on_waist_archive(), 7);
   const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
   EXPECT_TRUE(warned(r, "legs touch"));
   for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip, Joint::LeftKnee, Joint::RightKnee})
@@ -1130,24 +1136,24 @@ TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
   // at the knees, below the plausible 20 %, and placed by proportions (hips 13-15 % of the
   // stature off). A run that ends in a torn stretch with the groove still pressed below
   // it now reads the crotch in the hole.
-  for (const ArchiveBody& c : {ArchiveBody{170, 35}, ArchiveBody{81, 0}}) {
-    SCOPED_TRACE(c.name());
-    ArchiveOptions archive = archive_40(c.archive_seed);
-    archive.body.cartoon = true;
-    archive.body.hair = Hair::Pigtails;
-    archive.gen.artefacts = Artefacts::all();
-    if (c.archive_seed == 170) {
-      archive.body.pose = Pose::T;
-      archive.body.trait_probability = 0.8f;
-      archive.body.thigh_contact = 0.5f;
-      archive.artefact_probability = 0.6f;
-    } else {
-      archive.body.trait_probability = 0.5f;
-      archive.body.touch = Touch::HandsOnThighs;
-      archive.body.thigh_contact = 0.6f;
-      archive.artefact_probability = 0.5f;
-    }
-    const auto [body, r] = extract_welded(archive, c.index);
+  ArchiveOptions t_poses = archive_40(170);
+  t_poses.body.pose = Pose::T;
+  t_poses.body.trait_probability = 0.8f;
+  t_poses.body.thigh_contact = 0.5f;
+  t_poses.artefact_probability = 0.6f;
+  ArchiveOptions hands = archive_40(81);
+  hands.body.trait_probability = 0.5f;
+  hands.body.touch = Touch::HandsOnThighs;
+  hands.body.thigh_contact = 0.6f;
+  hands.artefact_probability = 0.5f;
+  for (ArchiveOptions* archive : {&t_poses, &hands}) {
+    archive->body.cartoon = true;
+    archive->body.hair = Hair::Pigtails;
+    archive->gen.artefacts = Artefacts::all();
+  }
+  for (const auto& [archive, index] : {std::pair{t_poses, 35u}, std::pair{hands, 0u}}) {
+    SCOPED_TRACE(body_name(archive, index));
+    const auto [body, r] = extract_welded(archive, index);
     EXPECT_NE(r.segmentation.crotch_source, "proportions");
     for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
@@ -1236,22 +1242,17 @@ TEST(Synthetic, HandOnTheThighAtTheLegsJoinStaysOnTheArm) {
   // split, takes only from its own side's leg. The left leg's part took in the hand, its
   // skeleton ran across to it, and the left hip was placed beside the wrist (10.8-15.3 %
   // of stature off, the pelvis 4.6-7.8 %). The legs are now split first.
-  for (const ArchiveBody& c : {ArchiveBody{154, 33}, ArchiveBody{132, 24}, ArchiveBody{132, 29}}) {
-    SCOPED_TRACE(c.name());
-    ArchiveOptions archive = archive_40(c.archive_seed);
-    archive.body.cartoon = true;
-    archive.body.touch = Touch::HandsOnThighs;
-    if (c.archive_seed == 154) {
-      archive.body.pose = Pose::Down;
-      archive.body.hair = Hair::Ponytail;
-      archive.body.trait_probability = 0.5f;
-      archive.gen.artefacts = parse_artefacts("holes,noise,shells,uneven_density");
-    } else {
-      archive.body.trait_probability = 1.0f;
-      archive.body.thigh_contact = 1.0f;
-      archive.gen.artefacts = parse_artefacts("holes,shells,specks");
-    }
-    const SyntheticBody body = generate_archive_body(archive, c.index);
+  ArchiveOptions hanging = archive_40(154);
+  hanging.body.pose = Pose::Down;
+  hanging.body.cartoon = true;
+  hanging.body.touch = Touch::HandsOnThighs;
+  hanging.body.hair = Hair::Ponytail;
+  hanging.body.trait_probability = 0.5f;
+  hanging.gen.artefacts = parse_artefacts("holes,noise,shells,uneven_density");
+  const ArchiveOptions pressed = hands_on_pressed_thighs_archive();
+  for (const auto& [archive, index] : {std::pair{hanging, 33u}, std::pair{pressed, 24u}, std::pair{pressed, 29u}}) {
+    SCOPED_TRACE(body_name(archive, index));
+    const SyntheticBody body = generate_archive_body(archive, index);
     const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
     EXPECT_TRUE(warned(r, "touches the body"));
     for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
