@@ -82,6 +82,14 @@ struct SweepRun {
     out.radius = std::sqrt(area / std::numbers::pi_v<float>);
     return out;
   }
+  // The last plane below merged component c's merge where it has a section: the plane just
+  // below, unless a hole there emptied it and the sweep bridged over (bridged_planes).
+  uint32_t last_section_plane(uint32_t c) const {
+    const SweepComponent& comp = sweep.components[c];
+    for (uint32_t k = comp.merge_plane; k-- > comp.birth_plane;)
+      if (family_area(k, c) > 0) return k;
+    return comp.merge_plane - 1;
+  }
   // Whether a region of `family` on plane k was closed across a gap (a hole there).
   bool family_torn(uint32_t k, uint32_t family) const {
     bool torn = false;
@@ -222,7 +230,7 @@ uint32_t piece_below_contact(const SweepRun& run, uint32_t arm) {
         p.merge_plane < p.birth_plane + 2 || (touched != kNone && run.sweep.owner(c, a.birth_plane) != touched) ||
         mean_section(run, c) > thickest)
       continue;
-    run.for_family(p.merge_plane - 1, c, [&](const Region& r) {
+    run.for_family(run.last_section_plane(c), c, [&](const Region& r) {
       const float offset = (r.centroid - a.birth_centroid).norm();
       if (offset < best_offset) best_offset = offset, best = c;
     });
@@ -644,10 +652,12 @@ constexpr size_t kMinArmPlanes = 3;
 // that lies more than kUndersideJump (fraction of stature, about an arm's radius) from the
 // median of the last kUndersidePlanes planes: then that plane's arm region took in a loop
 // of a clothing shell or a torn armpit hanging below the arm (seen 0.1 H low), or lost its
-// lower side to a hole, and the median stands. The median itself is not the underside:
-// towards the trunk the arm flares into the armpit, and the last plane reaches about 1 %
-// of stature lower.
-constexpr uint32_t kUndersidePlanes = 3;
+// lower side to a hole, and the median stands. Five planes, since the last two can both
+// be wrong: across a hole in the armpit, the trunk's flank joins the arm's section on them
+// (seen down to the hip, 0.13 H low). The median itself is not the underside: towards the
+// trunk the arm flares into the armpit, and the last plane reaches about 1 % of stature
+// lower.
+constexpr uint32_t kUndersidePlanes = 5;
 constexpr float kUndersideJump = 0.03f;
 
 // Lateral sweep from one side's extreme inward: the plane where the hand's component is
@@ -837,7 +847,7 @@ struct Contact {
     if (piece == kNone) return std::nullopt;
     const SweepComponent& below = run.sweep.components[piece];
     const SweepComponent& above = run.sweep.components[a];
-    const uint32_t k0 = below.merge_plane - 1, k1 = above.birth_plane;
+    const uint32_t k0 = run.last_section_plane(piece), k1 = above.birth_plane;
     Contact c;
     c.z0 = run.spacing.value(k0), c.z1 = run.spacing.value(k1);
     c.arm0 = run.family_section(k0, piece), c.arm1 = run.family_section(k1, a);
