@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace bodyskel {
@@ -70,6 +71,7 @@ bool contains(const Loop& a, const Loop& b) {
 struct OpenChain {
   std::vector<Vec2> points;
   std::vector<uint32_t> triangles;
+  float bridged = 0;  // length of the gaps joined inside it
 };
 
 float chain_length(const std::vector<Vec2>& points) {
@@ -78,8 +80,17 @@ float chain_length(const std::vector<Vec2>& points) {
   return length;
 }
 
+// A loop at least this much of whose perimeter is bridged gaps is mostly made up, not
+// the surface's: short scraps round a hole, or the zigzag where a plane runs along the rim
+// of an open shell (a sleeve's end in a plane across the arm), which closed into a crumb
+// that the lateral sweep took for the trunk. A limb torn by a hole still keeps most of
+// its outline (the wide-hole rule of close_gaps bridges at most a fifth of it).
+constexpr float kMaxBridgedFraction = 0.5f;
+
 void close_chain(OpenChain& chain, std::vector<Loop>& out) {
   if (chain.points.size() < 3) return;
+  const float closing = (chain.points.back() - chain.points.front()).norm();
+  if (chain.bridged + closing >= kMaxBridgedFraction * (chain_length(chain.points) + closing)) return;
   Loop loop;
   loop.points = std::move(chain.points);
   loop.triangles = std::move(chain.triangles);
@@ -87,27 +98,94 @@ void close_chain(OpenChain& chain, std::vector<Loop>& out) {
   out.push_back(std::move(loop));
 }
 
-// Joins open chains end to end, nearest gap first, while the gap is under max_gap; a
-// chain whose nearest partner is its own start is closed. A chain left open whose ends are
-// within max_hole of each other and within a quarter of its length is closed too (a wide
-// hole in a big section). Other chains left open are dropped: an open sheet (a skirt's
-// hem, a cape) has no inside.
-void close_gaps(std::vector<OpenChain> chains, float max_gap, float max_hole, std::vector<Loop>& out) {
+// A chain's direction at its end (pointing out of the chain) or at its start (pointing
+// into it), towards the nearest of its points at least `length` away, or its far end:
+// one mesh edge's zigzag at a hole's rim is not a direction.
+Vec2 end_direction(const std::vector<Vec2>& points, float length) {
+  const Vec2& end = points.back();
+  for (size_t i = points.size() - 1; i-- > 0;)
+    if ((end - points[i]).norm() >= length || i == 0) return (end - points[i]).normalized();
+  return Vec2::Zero();
+}
+Vec2 start_direction(const std::vector<Vec2>& points, float length) {
+  const Vec2& start = points.front();
+  for (size_t i = 1; i < points.size(); ++i)
+    if ((points[i] - start).norm() >= length || i + 1 == points.size()) return (points[i] - start).normalized();
+  return Vec2::Zero();
+}
+
+// The cost of bridging from `end` (leaving its chain along `out`) to `start` (entering the
+// other chain along `in`): the gap, divided by how well the bridge continues both
+// directions (the cosines with it, each at least kMinBridgeCos). The nearest end is often
+// not the one a surface would continue to:
+//  - overlapping clothing shells give two near copies of a section's arcs, whose ends lie
+//    side by side: joining them is a hairpin that turns back at both ends, and the
+//    section comes out as a sliver of no area;
+//  - just below a saddle with a hole in it (a crotch, an armpit) each limb's section is an
+//    arc open towards the other, and the two limbs' facing ends, across a gap narrower
+//    than the hole, are joined with a turn of about 90 degrees at both ends.
+// A gap under a tenth of `length` has no direction to judge and costs its length.
+constexpr float kMinBridgeCos = 0.1f;
+float bridge_cost(const Vec2& end, const Vec2& out, const Vec2& start, const Vec2& in, float length) {
+  const Vec2 bridge = start - end;
+  const float gap = bridge.norm();
+  if (gap < 0.1f * length) return gap;
+  const Vec2 along = bridge / gap;
+  return gap / (std::max(kMinBridgeCos, along.dot(out)) * std::max(kMinBridgeCos, along.dot(in)));
+}
+
+// A chain that can close on itself is one section; joining it to another chain instead
+// merges two sections into one, which the slices read as a crotch or an armpit. Where a
+// plane passes just below such a saddle with a hole in it, the limb's own closure and a
+// bridge to the trunk or the other leg cost about the same (4 and 9 % apart where measured,
+// holes at an armpit and at a crotch): the closure's cost counts this much, so that a join
+// must be clearly better to merge.
+constexpr float kSelfClosingDiscount = 0.5f;
+
+// Lengths of close_gaps, absolute.
+struct GapClosing {
+  float max_gap = 0, max_hole = 0, tangent_length = 0;
+};
+
+// Joins open chains end to end, cheapest bridge (bridge_cost) first, while the gap is under
+// max_gap; a chain whose best bridge is to its own start is closed. A chain's end is
+// joined to another's end (that chain reversed) only where no end reaches a start: the
+// slicing orients each segment by its triangle's winding, so on a consistently oriented
+// mesh every section runs the same way round and an end-to-end join makes a figure
+// eight (reversed pieces are for meshes whose winding flips across a hole). A chain left
+// open whose ends are within max_hole of each other and within a quarter of its length is
+// closed too (a wide hole in a big section). Other chains left open are dropped: an open
+// sheet (a skirt's hem, a cape) has no inside.
+void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vector<Loop>& out) {
   while (!chains.empty()) {
-    // Find the best join from the end of chain i to the start of chain j (j may be i).
-    float best = max_gap;
-    size_t bi = SIZE_MAX, bj = SIZE_MAX;
-    bool reverse_j = false;
-    for (size_t i = 0; i < chains.size(); ++i)
-      for (size_t j = 0; j < chains.size(); ++j) {
-        const Vec2& end = chains[i].points.back();
-        float d = (end - chains[j].points.front()).norm();
-        if (d < best) best = d, bi = i, bj = j, reverse_j = false;
-        if (j != i) {
-          float r = (end - chains[j].points.back()).norm();
-          if (r < best) best = r, bi = i, bj = j, reverse_j = true;
+    // The best join from the end of chain i to the start of chain j (j may be i), or else
+    // to the end of another chain j, walked backwards.
+    const size_t n = chains.size();
+    std::vector<Vec2> out_dir(n), in_dir(n);
+    for (size_t i = 0; i < n; ++i) {
+      out_dir[i] = end_direction(chains[i].points, opt.tangent_length);
+      in_dir[i] = start_direction(chains[i].points, opt.tangent_length);
+    }
+    float best = std::numeric_limits<float>::infinity(), best_reversed = best;
+    size_t bi = SIZE_MAX, bj = SIZE_MAX, ri = SIZE_MAX, rj = SIZE_MAX;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2& end = chains[i].points.back();
+      for (size_t j = 0; j < n; ++j) {
+        const Vec2& start = chains[j].points.front();
+        const Vec2& other_end = chains[j].points.back();
+        if ((end - start).norm() < opt.max_gap) {
+          const float c = bridge_cost(end, out_dir[i], start, in_dir[j], opt.tangent_length) *
+                          (i == j ? kSelfClosingDiscount : 1.0f);
+          if (c < best) best = c, bi = i, bj = j;
+        }
+        if (j != i && (end - other_end).norm() < opt.max_gap) {
+          const float c = bridge_cost(end, out_dir[i], other_end, -out_dir[j], opt.tangent_length);
+          if (c < best_reversed) best_reversed = c, ri = i, rj = j;
         }
       }
+    }
+    const bool reverse_j = bi == SIZE_MAX;
+    if (reverse_j) bi = ri, bj = rj;
     if (bi == SIZE_MAX) break;
     if (bi == bj) {
       close_chain(chains[bi], out);
@@ -117,13 +195,14 @@ void close_gaps(std::vector<OpenChain> chains, float max_gap, float max_hole, st
     OpenChain& a = chains[bi];
     OpenChain& b = chains[bj];
     if (reverse_j) std::reverse(b.points.begin(), b.points.end());
+    a.bridged += b.bridged + (b.points.front() - a.points.back()).norm();
     a.points.insert(a.points.end(), b.points.begin(), b.points.end());
     a.triangles.insert(a.triangles.end(), b.triangles.begin(), b.triangles.end());
     chains.erase(chains.begin() + static_cast<long>(bj));
   }
   for (OpenChain& chain : chains) {
     const float gap = (chain.points.back() - chain.points.front()).norm();
-    if (gap <= max_hole && gap <= 0.25f * chain_length(chain.points)) close_chain(chain, out);
+    if (gap <= opt.max_hole && gap <= 0.25f * chain_length(chain.points)) close_chain(chain, out);
   }
 }
 
@@ -228,7 +307,7 @@ std::vector<PlaneSection> build_cross_sections(const LevelSets& sets, const Plan
         open.push_back({std::move(pts), line.triangles});
       }
     }
-    close_gaps(std::move(open), opt.max_gap * scale, opt.max_hole * scale, plane.loops);
+    close_gaps(std::move(open), {opt.max_gap * scale, opt.max_hole * scale, opt.tangent_length * scale}, plane.loops);
     for (Loop& loop : plane.loops) compute_metrics(loop);
     build_regions(plane, scale, opt);
   });

@@ -4,7 +4,10 @@
 // A plane's segments are chained into loops (algo/polylines.h). Real meshes are not
 // clean closed surfaces, so before counting:
 //  - open chains (a plane crossing a hole) are joined end to end, or closed on
-//    themselves, when the gap is small;
+//    themselves, when the gap is small: the bridge that best continues both chains'
+//    directions first (a chain's closure on itself before a join that would merge two
+//    sections), an end to another chain's end only where no start is in reach, and a
+//    loop that would be mostly bridges is dropped;
 //  - loops that are nested or overlap (clothes over skin, hair, shoes as separate
 //    shells) are merged into one region, so the count reflects the body, not the
 //    modelling; in "inner" mode a loop that contains other loops is dropped instead,
@@ -40,6 +43,9 @@ struct CrossSectionOptions {
   // Open chains are joined or closed when the gap is under this fraction of stature
   // (holes in scans are a few centimetres at most).
   float max_gap = 0.04f;
+  // ... the bridge that best continues both chains first, their directions read over this
+  // fraction of stature from their ends (close_gaps in cross_sections.cpp says why).
+  float tangent_length = 0.01f;
   // A chain still open after that is closed on itself when its ends are within this
   // fraction of stature and within a quarter of its length: the trunk's section across a
   // hole wider than max_gap (scan holes at an armpit reach 7-9 % of stature).

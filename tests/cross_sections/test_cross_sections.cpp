@@ -214,6 +214,68 @@ TEST(CrossSections, ChainsSplitByTwoHolesAreJoined) {
   EXPECT_EQ(planes[0].loops[0].points.size(), planes[0].loops[0].triangles.size() + 2);
 }
 
+TEST(CrossSections, OverlappingShellsTornAtOneHeightAreNotJoinedAcross) {
+  // Two open tubes one inside the other, 0.004 apart (a shirt over the skin), both torn
+  // on opposite sides (2 of 64 segments, a gap of 0.02): each half's ends lie beside the
+  // other shell's, 5 times nearer than across the tear. Joining those is a hairpin that
+  // leaves a sliver of no area; each shell is closed over its own tears instead.
+  constexpr int n = 64;
+  const auto torn = [&](float r) {
+    const TubeMesh tube = cylinder(r, 1.0f, n, 10, false);
+    std::vector<uint32_t> drop = band_triangles(tube, 5, 0, 2);
+    for (uint32_t t : band_triangles(tube, 5, 32, 34)) drop.push_back(t);
+    return without_triangles(tube.mesh, drop);
+  };
+  const auto planes = slice_z(merged(torn(0.1f), torn(0.104f)), {0.55f, 1.0f, 1}, 1.0f);
+  ASSERT_EQ(planes[0].loops.size(), 2u);
+  std::vector<float> areas{planes[0].loops[0].area, planes[0].loops[1].area};
+  std::sort(areas.begin(), areas.end());
+  EXPECT_NEAR(areas[0], ngon_area(0.1, n), 0.02 * ngon_area(0.1, n));
+  EXPECT_NEAR(areas[1], ngon_area(0.104, n), 0.02 * ngon_area(0.104, n));
+  EXPECT_EQ(planes[0].kept_regions(), 1);  // nested: one region
+}
+
+TEST(CrossSections, TwoLimbsTornWhereTheyFaceEachOtherStayTwo) {
+  // Two open tubes r = 0.1, 0.01 apart (two legs just below the crotch), each torn on the
+  // side facing the other (2 of 64 segments, a gap of 0.02): the facing ends of the two
+  // tears are 0.011 apart, nearer than each tear's own. A bridge between the legs would
+  // turn by 90 degrees at both ends and make one section of both; each leg is closed over
+  // its own tear instead.
+  constexpr int n = 64;
+  const auto leg = [&](float cx, uint32_t facing) {
+    const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false, cx);
+    std::vector<uint32_t> drop = band_triangles(tube, 5, facing, facing + 1);
+    for (uint32_t t : band_triangles(tube, 5, (facing + n - 1) % n, (facing + n - 1) % n + 1)) drop.push_back(t);
+    return without_triangles(tube.mesh, drop);
+  };
+  // Segment j spans angles 2 pi j / n to 2 pi (j + 1) / n: the left tube faces +x
+  // (segments 63 and 0), the right one -x (31 and 32).
+  const auto planes = slice_z(merged(leg(-0.105f, 0), leg(0.105f, n / 2)), {0.55f, 1.0f, 1}, 1.0f);
+  ASSERT_EQ(planes[0].loops.size(), 2u);
+  for (const Loop& loop : planes[0].loops) {
+    EXPECT_TRUE(loop.gap_closed);
+    EXPECT_NEAR(loop.area, ngon_area(0.1, n), 0.02 * ngon_area(0.1, n));
+  }
+  EXPECT_EQ(planes[0].kept_regions(), 2);
+}
+
+TEST(CrossSections, ScrapsMostlyBridgedAreNoLoop) {
+  // All of band 5 but two arcs of 2 segments each (0.02 long, 0.02 apart) removed, and
+  // max_gap raised to 0.1 so that both the gap between the arcs and the one back to the
+  // first (0.058) may be bridged: the loop would be two thirds bridge, a made-up crumb.
+  constexpr int n = 64;
+  const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false);
+  std::vector<uint32_t> drop = band_triangles(tube, 5, 2, 4);
+  for (uint32_t t : band_triangles(tube, 5, 6, n)) drop.push_back(t);
+  CrossSectionOptions wide;
+  wide.max_gap = 0.1f;
+  const Mesh scraps = without_triangles(tube.mesh, drop);
+  EXPECT_TRUE(slice_z(scraps, {0.55f, 1.0f, 1}, 1.0f, wide)[0].loops.empty());
+  // The same tear 2 segments wide leaves a loop that is mostly the tube's own outline.
+  const Mesh torn = without_triangles(tube.mesh, band_triangles(tube, 5, 2, 4));
+  EXPECT_EQ(slice_z(torn, {0.55f, 1.0f, 1}, 1.0f, wide)[0].loops.size(), 1u);
+}
+
 TEST(CrossSections, WideHoleClosesOnlyUnderMaxHole) {
   // 8 segments missing: a gap of 2 r sin(pi/8) = 0.077 > max_gap 0.04, but under max_hole
   // 0.10 and a quarter of the chain's length (0.55): the chain is closed on itself.

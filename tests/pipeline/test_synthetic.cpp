@@ -1113,6 +1113,49 @@ TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
   }
 }
 
+TEST(Synthetic, ClothingShellsOverTheChestAreNoUpperArmsPressedToIt) {
+  // Arms hanging with the elbows on the waist and clothing shells: where the shirt and the
+  // sleeves overlap, each plane holds two near copies of the trunk's arcs, whose ends lie
+  // side by side. The gap closing joined each arc to its copy (a hairpin, a sliver of no
+  // area), so the trunk's section vanished for a few planes above the elbows; the arms'
+  // sections ran into the trunk's there, no plane cut the upper arms off, and both armpits
+  // were read at the elbows: shoulders 10-15 % of the stature low. The bridge that
+  // continues both arcs is now taken first.
+  ArchiveOptions archive = archive_40(174);
+  archive.body.pose = Pose::Down;
+  archive.body.trait_probability = 1.0f;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.6f;
+  for (const auto& [options, index] :
+       {std::pair{archive, 3u}, std::pair{archive, 12u}, std::pair{archive, 13u}, std::pair{elbows_on_waist_archive(), 1u}}) {
+    SCOPED_TRACE(body_name(options, index));
+    const auto [body, r] = extract_welded(options, index);
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::Chest})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
+  }
+}
+
+TEST(Synthetic, ForearmBelowAnElbowOnTheWaistIsFoundUnderAHole) {
+  // Elbows on the waist, inside a skirt, under clothing shells: the forearm's section on
+  // the plane below the elbow's contact is empty (a hole; the sweep bridges over it). The
+  // forearm was looked for on that plane only, so the upper arm above the contact had no
+  // piece below it, was too short for an arm, and the forearm alone was taken: the
+  // shoulder on the forearm's axis, 7 % of the stature off. Its last section is now read
+  // where it has one.
+  ArchiveOptions archive = archive_40(184);
+  archive.body.pose = Pose::Down;
+  archive.body.trait_probability = 0.8f;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.body.knees_together = true;
+  archive.body.hair = Hair::Ponytail;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.5f;
+  const auto [body, r] = extract_welded(archive, 32);
+  for (Joint j : {Joint::LeftShoulder, Joint::LeftElbow, Joint::RightShoulder, Joint::RightElbow})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+}
+
 TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
   // Knees together, elbows on the waist, clothing shells: over the thighs, parted from the
   // knees up to a hole at the crotch, the clothing shells and the elbows' contact tear the
