@@ -402,6 +402,30 @@ ExtractedBody extract_welded(const ArchiveOptions& archive, uint32_t index) {
   return out;
 }
 
+// Arms down, elbows on the waist, every artefact with `probability`: `gen --count 40 --tris
+// 30000 --random-frame --seed S --pose down --touch elbows_on_waist --artefacts all
+// --artefact-prob P`.
+ArchiveOptions elbows_on_waist_every_artefact(uint64_t seed, float probability) {
+  ArchiveOptions archive = archive_40(seed);
+  archive.body.pose = Pose::Down;
+  archive.body.touch = Touch::ElbowsOnWaist;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = probability;
+  return archive;
+}
+
+// Extracts body `index` of `archive` (welded) and expects each of `joints` within
+// `tolerance` (fraction of stature) of the generator's; returns it for further checks.
+ExtractedBody expect_joints_within(const ArchiveOptions& archive, uint32_t index, std::initializer_list<Joint> joints,
+                                   float tolerance) {
+  SCOPED_TRACE(body_name(archive, index));
+  ExtractedBody out = extract_welded(archive, index);
+  for (Joint j : joints)
+    EXPECT_LT((out.result.joints[j] - out.body.joints[j]).norm(), tolerance * out.result.frame.stature)
+        << joint_name(j);
+  return out;
+}
+
 // Body `index` of `archive` faces forward, as its feet say, and reads within 2.5 % of the
 // stature on mean.
 void expect_facing_from_feet(const ArchiveOptions& archive, uint32_t index) {
@@ -1099,17 +1123,12 @@ TEST(Synthetic, UpperArmPressedToTheChestTakesItsTwinsArmpit) {
   // twin's: that shoulder 11-16 % of the stature low. Mirrored hanging arms leave the trunk
   // at one height (measured over 614 bodies: at most 0.04 apart); the lower armpit takes
   // its twin's.
-  ArchiveOptions every_artefact = archive_40(79);
-  every_artefact.body.pose = Pose::Down;
-  every_artefact.body.touch = Touch::ElbowsOnWaist;
-  every_artefact.gen.artefacts = Artefacts::all();
-  every_artefact.artefact_probability = 0.5f;
-  for (const auto& [archive, index] : {std::pair{every_artefact, 10u}, std::pair{elbows_on_waist_archive(), 7u}}) {
-    SCOPED_TRACE(body_name(archive, index));
-    const auto [body, r] = extract_welded(archive, index);
-    EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.01f * r.frame.stature);
-    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder})
-      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
+  for (const auto& [archive, index] :
+       {std::pair{elbows_on_waist_every_artefact(79, 0.5f), 10u}, std::pair{elbows_on_waist_archive(), 7u}}) {
+    const ExtractResult r =
+        expect_joints_within(archive, index, {Joint::LeftShoulder, Joint::RightShoulder}, 0.05f).result;
+    EXPECT_NEAR(r.segmentation.armpit_z[0], r.segmentation.armpit_z[1], 0.01f * r.frame.stature)
+        << body_name(archive, index);
   }
 }
 
@@ -1121,19 +1140,11 @@ TEST(Synthetic, ClothingShellsOverTheChestAreNoUpperArmsPressedToIt) {
   // sections ran into the trunk's there, no plane cut the upper arms off, and both armpits
   // were read at the elbows: shoulders 10-15 % of the stature low. The bridge that
   // continues both arcs is now taken first.
-  ArchiveOptions archive = archive_40(174);
-  archive.body.pose = Pose::Down;
+  ArchiveOptions archive = elbows_on_waist_every_artefact(174, 0.6f);  // and --traits 1
   archive.body.trait_probability = 1.0f;
-  archive.body.touch = Touch::ElbowsOnWaist;
-  archive.gen.artefacts = Artefacts::all();
-  archive.artefact_probability = 0.6f;
   for (const auto& [options, index] :
-       {std::pair{archive, 3u}, std::pair{archive, 12u}, std::pair{archive, 13u}, std::pair{elbows_on_waist_archive(), 1u}}) {
-    SCOPED_TRACE(body_name(options, index));
-    const auto [body, r] = extract_welded(options, index);
-    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder, Joint::Chest})
-      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
-  }
+       {std::pair{archive, 3u}, std::pair{archive, 12u}, std::pair{archive, 13u}, std::pair{elbows_on_waist_archive(), 1u}})
+    expect_joints_within(options, index, {Joint::LeftShoulder, Joint::RightShoulder, Joint::Chest}, 0.05f);
 }
 
 TEST(Synthetic, ForearmBelowAnElbowOnTheWaistIsFoundUnderAHole) {
@@ -1143,17 +1154,12 @@ TEST(Synthetic, ForearmBelowAnElbowOnTheWaistIsFoundUnderAHole) {
   // piece below it, was too short for an arm, and the forearm alone was taken: the
   // shoulder on the forearm's axis, 7 % of the stature off. Its last section is now read
   // where it has one.
-  ArchiveOptions archive = archive_40(184);
-  archive.body.pose = Pose::Down;
+  ArchiveOptions archive = elbows_on_waist_every_artefact(184, 0.5f);  // and the options below
   archive.body.trait_probability = 0.8f;
-  archive.body.touch = Touch::ElbowsOnWaist;
   archive.body.knees_together = true;
   archive.body.hair = Hair::Ponytail;
-  archive.gen.artefacts = Artefacts::all();
-  archive.artefact_probability = 0.5f;
-  const auto [body, r] = extract_welded(archive, 32);
-  for (Joint j : {Joint::LeftShoulder, Joint::LeftElbow, Joint::RightShoulder, Joint::RightElbow})
-    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+  expect_joints_within(archive, 32, {Joint::LeftShoulder, Joint::LeftElbow, Joint::RightShoulder, Joint::RightElbow},
+                       0.04f);
 }
 
 TEST(Synthetic, ChestTornOverPartedThighsIsNoSecondPairOfThighs) {
