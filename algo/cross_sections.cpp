@@ -142,24 +142,32 @@ float bridge_cost(const Vec2& end, const Vec2& out, const Vec2& start, const Vec
 // must be clearly better to merge.
 constexpr float kSelfClosingDiscount = 0.5f;
 
+// An end-to-end join (the other chain reversed) counts this many times its cost. The
+// slicing orients each segment by its triangle's winding, so on a consistently oriented
+// mesh every section runs the same way round and joining two chains end to end makes a
+// figure eight (a leg's section lost at a crotch hole). But meshes whose winding is not
+// consistent need such joins, and the chains' directions (bridge_cost) judge them alike
+// either way round: allowed only where no forward join was in reach, they left two of 40
+// bodies with half their triangles flipped with the chest 20-28 % of stature off, at
+// double cost one (2026-12-25; nearest-first joining had neither).
+constexpr float kReversedJoinPenalty = 2.0f;
+
 // Lengths of close_gaps, absolute.
 struct GapClosing {
   float max_gap = 0, max_hole = 0, tangent_length = 0;
 };
 
 // Joins open chains end to end, cheapest bridge (bridge_cost) first, while the gap is under
-// max_gap; a chain whose best bridge is to its own start is closed. A chain's end is
-// joined to another's end (that chain reversed) only where no end reaches a start: the
-// slicing orients each segment by its triangle's winding, so on a consistently oriented
-// mesh every section runs the same way round and an end-to-end join makes a figure
-// eight (reversed pieces are for meshes whose winding flips across a hole). A chain left
+// max_gap; a chain whose best bridge is to its own start is closed; a chain's end may be
+// joined to another's end, that chain reversed (kReversedJoinPenalty). A chain left
 // open whose ends are within max_hole of each other and within a quarter of its length is
 // closed too (a wide hole in a big section). Other chains left open are dropped: an open
 // sheet (a skirt's hem, a cape) has no inside.
 void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vector<Loop>& out) {
   while (!chains.empty()) {
-    // The best join from the end of chain i to the start of chain j (j may be i), or else
-    // to the end of another chain j, walked backwards.
+    // The best join from the end of chain i to the start of chain j (j may be i), and the
+    // best reversed one: from the end of chain i to the end of another chain j walked
+    // backwards, or from the start of chain i walked backwards to the start of j.
     const size_t n = chains.size();
     std::vector<Vec2> out_dir(n), in_dir(n);
     for (size_t i = 0; i < n; ++i) {
@@ -168,6 +176,7 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
     }
     float best = std::numeric_limits<float>::infinity(), best_reversed = best;
     size_t bi = SIZE_MAX, bj = SIZE_MAX, ri = SIZE_MAX, rj = SIZE_MAX;
+    bool reverse_i = false;
     for (size_t i = 0; i < n; ++i) {
       const Vec2& end = chains[i].points.back();
       for (size_t j = 0; j < n; ++j) {
@@ -180,12 +189,17 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
         }
         if (j != i && (end - other_end).norm() < opt.max_gap) {
           const float c = bridge_cost(end, out_dir[i], other_end, -out_dir[j], opt.tangent_length);
-          if (c < best_reversed) best_reversed = c, ri = i, rj = j;
+          if (c < best_reversed) best_reversed = c, ri = i, rj = j, reverse_i = false;
+        }
+        const Vec2& own_start = chains[i].points.front();
+        if (j != i && (own_start - start).norm() < opt.max_gap) {
+          const float c = bridge_cost(own_start, -in_dir[i], start, in_dir[j], opt.tangent_length);
+          if (c < best_reversed) best_reversed = c, ri = i, rj = j, reverse_i = true;
         }
       }
     }
-    const bool reverse_j = bi == SIZE_MAX;
-    if (reverse_j) bi = ri, bj = rj;
+    const bool reversed = kReversedJoinPenalty * best_reversed < best;
+    if (reversed) bi = ri, bj = rj;
     if (bi == SIZE_MAX) break;
     if (bi == bj) {
       close_chain(chains[bi], out);
@@ -194,7 +208,13 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
     }
     OpenChain& a = chains[bi];
     OpenChain& b = chains[bj];
-    if (reverse_j) std::reverse(b.points.begin(), b.points.end());
+    if (reversed && reverse_i) {
+      std::reverse(a.points.begin(), a.points.end());
+      std::reverse(a.triangles.begin(), a.triangles.end());
+    } else if (reversed) {
+      std::reverse(b.points.begin(), b.points.end());
+      std::reverse(b.triangles.begin(), b.triangles.end());
+    }
     a.bridged += b.bridged + (b.points.front() - a.points.back()).norm();
     a.points.insert(a.points.end(), b.points.begin(), b.points.end());
     a.triangles.insert(a.triangles.end(), b.triangles.begin(), b.triangles.end());

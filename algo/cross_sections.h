@@ -6,8 +6,8 @@
 //  - open chains (a plane crossing a hole) are joined end to end, or closed on
 //    themselves, when the gap is small: the bridge that best continues both chains'
 //    directions first (a chain's closure on itself before a join that would merge two
-//    sections), an end to another chain's end only where no start is in reach, and a
-//    loop that would be mostly bridges is dropped;
+//    sections; an end to another chain's end at double cost), and a loop that would be
+//    mostly bridges is dropped;
 //  - loops that are nested or overlap (clothes over skin, hair, shoes as separate
 //    shells) are merged into one region, so the count reflects the body, not the
 //    modelling; in "inner" mode a loop that contains other loops is dropped instead,

@@ -214,6 +214,22 @@ TEST(CrossSections, ChainsSplitByTwoHolesAreJoined) {
   EXPECT_EQ(planes[0].loops[0].points.size(), planes[0].loops[0].triangles.size() + 2);
 }
 
+TEST(CrossSections, HalvesOfOppositeWindingAreJoinedEndToEnd) {
+  // The tube of ChainsSplitByTwoHolesAreJoined with one half's triangles flipped: the two
+  // halves' chains run the same way round in space only if one is reversed, and an
+  // end-to-end join (kReversedJoinPenalty) still closes the section.
+  constexpr int n = 64;
+  const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false);
+  std::vector<uint32_t> drop = band_triangles(tube, 5, 0, 2);
+  for (uint32_t t : band_triangles(tube, 5, 32, 34)) drop.push_back(t);
+  Mesh mesh = tube.mesh;
+  for (uint32_t i = 0; i < 10; ++i)
+    for (uint32_t t : band_triangles(tube, i, 2, 32)) std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+  const auto planes = slice_z(without_triangles(mesh, drop), {0.55f, 1.0f, 1}, 1.0f);
+  ASSERT_EQ(planes[0].loops.size(), 1u);
+  EXPECT_NEAR(planes[0].loops[0].area, ngon_area(0.1, n), 0.02 * ngon_area(0.1, n));
+}
+
 TEST(CrossSections, OverlappingShellsTornAtOneHeightAreNotJoinedAcross) {
   // Two open tubes one inside the other, 0.004 apart (a shirt over the skin), both torn
   // on opposite sides (2 of 64 segments, a gap of 0.02): each half's ends lie beside the
