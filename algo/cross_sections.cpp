@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -98,20 +99,27 @@ void close_chain(OpenChain& chain, std::vector<Loop>& out) {
   out.push_back(std::move(loop));
 }
 
-// A chain's direction at its end (pointing out of the chain) or at its start (pointing
-// into it), towards the nearest of its points at least `length` away, or its far end:
-// one mesh edge's zigzag at a hole's rim is not a direction.
-Vec2 end_direction(const std::vector<Vec2>& points, float length) {
-  const Vec2& end = points.back();
-  for (size_t i = points.size() - 1; i-- > 0;)
-    if ((end - points[i]).norm() >= length || i == 0) return (end - points[i]).normalized();
+// The direction from *first towards the nearest of the following points at least `length`
+// away from it, or the last one: a chain's direction at one of its ends, read over more
+// than one mesh edge (an edge's zigzag at a hole's rim is not a direction).
+template <typename It>
+Vec2 direction_from(It first, It last, float length) {
+  for (It p = std::next(first); p != last; ++p)
+    if ((*p - *first).norm() >= length || std::next(p) == last) return (*p - *first).normalized();
   return Vec2::Zero();
 }
+// Out of the chain at its end, and into it at its start.
+Vec2 end_direction(const std::vector<Vec2>& points, float length) {
+  return -direction_from(points.rbegin(), points.rend(), length);
+}
 Vec2 start_direction(const std::vector<Vec2>& points, float length) {
-  const Vec2& start = points.front();
-  for (size_t i = 1; i < points.size(); ++i)
-    if ((points[i] - start).norm() >= length || i + 1 == points.size()) return (points[i] - start).normalized();
-  return Vec2::Zero();
+  return direction_from(points.begin(), points.end(), length);
+}
+
+// Reverses a chain in place (its points and its triangles, which run along them).
+void reverse_chain(OpenChain& chain) {
+  std::reverse(chain.points.begin(), chain.points.end());
+  std::reverse(chain.triangles.begin(), chain.triangles.end());
 }
 
 // The cost of bridging from `end` (leaving its chain along `out`) to `start` (entering the
@@ -179,6 +187,7 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
     bool reverse_i = false;
     for (size_t i = 0; i < n; ++i) {
       const Vec2& end = chains[i].points.back();
+      const Vec2& own_start = chains[i].points.front();
       for (size_t j = 0; j < n; ++j) {
         const Vec2& start = chains[j].points.front();
         const Vec2& other_end = chains[j].points.back();
@@ -191,7 +200,6 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
           const float c = bridge_cost(end, out_dir[i], other_end, -out_dir[j], opt.tangent_length);
           if (c < best_reversed) best_reversed = c, ri = i, rj = j, reverse_i = false;
         }
-        const Vec2& own_start = chains[i].points.front();
         if (j != i && (own_start - start).norm() < opt.max_gap) {
           const float c = bridge_cost(own_start, -in_dir[i], start, in_dir[j], opt.tangent_length);
           if (c < best_reversed) best_reversed = c, ri = i, rj = j, reverse_i = true;
@@ -208,13 +216,7 @@ void close_gaps(std::vector<OpenChain> chains, const GapClosing& opt, std::vecto
     }
     OpenChain& a = chains[bi];
     OpenChain& b = chains[bj];
-    if (reversed && reverse_i) {
-      std::reverse(a.points.begin(), a.points.end());
-      std::reverse(a.triangles.begin(), a.triangles.end());
-    } else if (reversed) {
-      std::reverse(b.points.begin(), b.points.end());
-      std::reverse(b.triangles.begin(), b.triangles.end());
-    }
+    if (reversed) reverse_chain(reverse_i ? a : b);
     a.bridged += b.bridged + (b.points.front() - a.points.back()).norm();
     a.points.insert(a.points.end(), b.points.begin(), b.points.end());
     a.triangles.insert(a.triangles.end(), b.triangles.begin(), b.triangles.end());

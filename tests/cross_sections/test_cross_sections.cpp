@@ -174,6 +174,18 @@ std::vector<uint32_t> band_triangles(const TubeMesh& t, uint32_t i, uint32_t j0,
   return out;
 }
 
+// The triangles of band i over segment ranges [j0, j1), each range taken from 0 to n.
+std::vector<uint32_t> band_triangles(const TubeMesh& t, uint32_t i,
+                                     std::initializer_list<std::pair<uint32_t, uint32_t>> ranges) {
+  std::vector<uint32_t> out;
+  for (const auto& [j0, j1] : ranges)
+    for (uint32_t tri : band_triangles(t, i, j0, j1)) out.push_back(tri);
+  return out;
+}
+
+// Band 5 torn on two opposite sides, 2 of 64 segments each (segments 0-1 and 32-33).
+std::vector<uint32_t> opposite_tears(const TubeMesh& t) { return band_triangles(t, 5, {{0, 2}, {32, 34}}); }
+
 Mesh without_triangles(Mesh m, std::vector<uint32_t> drop) {
   std::sort(drop.begin(), drop.end(), std::greater<>());
   for (uint32_t t : drop) m.triangles.erase(m.triangles.begin() + t);
@@ -204,9 +216,7 @@ TEST(CrossSections, ChainsSplitByTwoHolesAreJoined) {
   // end (one of them reversed if need be) into one loop.
   constexpr int n = 64;
   const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false);
-  std::vector<uint32_t> drop = band_triangles(tube, 5, 0, 2);
-  for (uint32_t t : band_triangles(tube, 5, 32, 34)) drop.push_back(t);
-  const auto planes = slice_z(without_triangles(tube.mesh, drop), {0.55f, 1.0f, 1}, 1.0f);
+  const auto planes = slice_z(without_triangles(tube.mesh, opposite_tears(tube)), {0.55f, 1.0f, 1}, 1.0f);
   ASSERT_EQ(planes[0].loops.size(), 1u);
   EXPECT_TRUE(planes[0].loops[0].gap_closed);
   EXPECT_NEAR(planes[0].loops[0].area, ngon_area(0.1, n), 0.02 * ngon_area(0.1, n));
@@ -220,12 +230,10 @@ TEST(CrossSections, HalvesOfOppositeWindingAreJoinedEndToEnd) {
   // end-to-end join (kReversedJoinPenalty) still closes the section.
   constexpr int n = 64;
   const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false);
-  std::vector<uint32_t> drop = band_triangles(tube, 5, 0, 2);
-  for (uint32_t t : band_triangles(tube, 5, 32, 34)) drop.push_back(t);
   Mesh mesh = tube.mesh;
   for (uint32_t i = 0; i < 10; ++i)
     for (uint32_t t : band_triangles(tube, i, 2, 32)) std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
-  const auto planes = slice_z(without_triangles(mesh, drop), {0.55f, 1.0f, 1}, 1.0f);
+  const auto planes = slice_z(without_triangles(mesh, opposite_tears(tube)), {0.55f, 1.0f, 1}, 1.0f);
   ASSERT_EQ(planes[0].loops.size(), 1u);
   EXPECT_NEAR(planes[0].loops[0].area, ngon_area(0.1, n), 0.02 * ngon_area(0.1, n));
 }
@@ -238,9 +246,7 @@ TEST(CrossSections, OverlappingShellsTornAtOneHeightAreNotJoinedAcross) {
   constexpr int n = 64;
   const auto torn = [&](float r) {
     const TubeMesh tube = cylinder(r, 1.0f, n, 10, false);
-    std::vector<uint32_t> drop = band_triangles(tube, 5, 0, 2);
-    for (uint32_t t : band_triangles(tube, 5, 32, 34)) drop.push_back(t);
-    return without_triangles(tube.mesh, drop);
+    return without_triangles(tube.mesh, opposite_tears(tube));
   };
   const auto planes = slice_z(merged(torn(0.1f), torn(0.104f)), {0.55f, 1.0f, 1}, 1.0f);
   ASSERT_EQ(planes[0].loops.size(), 2u);
@@ -260,9 +266,8 @@ TEST(CrossSections, TwoLimbsTornWhereTheyFaceEachOtherStayTwo) {
   constexpr int n = 64;
   const auto leg = [&](float cx, uint32_t facing) {
     const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false, cx);
-    std::vector<uint32_t> drop = band_triangles(tube, 5, facing, facing + 1);
-    for (uint32_t t : band_triangles(tube, 5, (facing + n - 1) % n, (facing + n - 1) % n + 1)) drop.push_back(t);
-    return without_triangles(tube.mesh, drop);
+    const uint32_t before = (facing + n - 1) % n;
+    return without_triangles(tube.mesh, band_triangles(tube, 5, {{facing, facing + 1}, {before, before + 1}}));
   };
   // Segment j spans angles 2 pi j / n to 2 pi (j + 1) / n: the left tube faces +x
   // (segments 63 and 0), the right one -x (31 and 32).
@@ -281,11 +286,9 @@ TEST(CrossSections, ScrapsMostlyBridgedAreNoLoop) {
   // first (0.058) may be bridged: the loop would be two thirds bridge, a made-up crumb.
   constexpr int n = 64;
   const TubeMesh tube = cylinder(0.1f, 1.0f, n, 10, false);
-  std::vector<uint32_t> drop = band_triangles(tube, 5, 2, 4);
-  for (uint32_t t : band_triangles(tube, 5, 6, n)) drop.push_back(t);
   CrossSectionOptions wide;
   wide.max_gap = 0.1f;
-  const Mesh scraps = without_triangles(tube.mesh, drop);
+  const Mesh scraps = without_triangles(tube.mesh, band_triangles(tube, 5, {{2, 4}, {6, n}}));
   EXPECT_TRUE(slice_z(scraps, {0.55f, 1.0f, 1}, 1.0f, wide)[0].loops.empty());
   // The same tear 2 segments wide leaves a loop that is mostly the tube's own outline.
   const Mesh torn = without_triangles(tube.mesh, band_triangles(tube, 5, 2, 4));
