@@ -5,6 +5,7 @@
 #include "cli/gen.h"
 #include "cli/info.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -12,6 +13,7 @@
 #include <cstdio>
 
 int main(int argc, char** argv) {
+  bodyskel::restart_with_huge_pages(argv);  // first: before any thread or OpenCL
   CLI::App app{"bodyskel: finds the 21-joint skeleton of a standing human body in a triangle mesh"};
   app.require_subcommand(1);
   bodyskel::cli::add_info_command(app);

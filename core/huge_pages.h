@@ -1,0 +1,42 @@
+// Transparent huge pages for the process's large arrays.
+//
+// A dense scan's arrays (positions, triangles, the vertex adjacency, the BVH, the level
+// sets) are each touched once, fresh from the kernel, one 4 KiB page fault at a time. On
+// the 2-core CI machine (a VM, where a fault is dear) that was 46k faults and a third of
+// a 1M-triangle `bodyskel extract`, 40 % at 5M (2026-12-25). With 2 MiB pages the same
+// run takes 0.81 -> 0.55 s at 1M and 3.55 -> 2.2 s at 5M, joints bit-identical, peak
+// memory +2 %.
+//
+// Where the kernel gives huge pages only on request (THP mode "madvise", Debian's
+// default), glibc's malloc (>= 2.35) requests them when GLIBC_TUNABLES holds
+// glibc.malloc.hugetlb=1. Tunables are read once at start-up, so a program that wants
+// them restarts itself with the variable set, before any other work (no thread, no
+// OpenCL yet). A GLIBC_TUNABLES that names glibc.malloc.hugetlb already is left as it
+// is: glibc.malloc.hugetlb=0 turns this off (e.g. under valgrind, which a restart would
+// leave behind).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace bodyskel {
+
+// The kernel's transparent-huge-page mode (/sys/kernel/mm/transparent_hugepage/enabled).
+enum class ThpMode { Always, Madvise, Never, Unknown };
+
+// Reads the mode; Unknown where the file is missing or unreadable (not Linux, a
+// container without /sys).
+ThpMode transparent_huge_page_mode();
+
+// The GLIBC_TUNABLES value to restart with, given the current value (nullptr: unset) and
+// the mode: the current tunables plus glibc.malloc.hugetlb=1 in madvise mode; nullopt
+// when no restart helps (the mode already gives huge pages, or none, or glibc.malloc.hugetlb
+// is set, by the user or by an earlier restart).
+std::optional<std::string> huge_page_tunables(const char* current, ThpMode mode);
+
+// Restarts this process (/proc/self/exe, the same argv) with huge_page_tunables set, when
+// that returns a value and the C library is glibc; returns only when there is no restart
+// (not needed, or exec failed: the run goes on with small pages).
+void restart_with_huge_pages(char** argv);
+
+}  // namespace bodyskel
