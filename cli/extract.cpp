@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 namespace bodyskel::cli {
@@ -66,6 +67,12 @@ void run_extract(const ExtractArgs& a) {
   opt.segmentation.planes = a.planes;
   opt.skeleton.isolines = a.isolines;
   if (a.no_smoothing) opt.scan_noise.radius = 0;
+  // The OpenCL engine's start (PoCL's libraries loaded, the device opened, the kernels
+  // built or taken from the cache: ~0.1 s, one thread) overlaps the load.
+  const Backend backend = a.backend == "tbb" ? Backend::Tbb : Backend::OpenCL;
+  std::future<std::unique_ptr<LevelSetEngine>> engine_start = std::async(std::launch::async, [backend] {
+    return make_level_set_engine(backend, [](const std::string& notice) { fmt::print(stderr, "bodyskel: {}\n", notice); });
+  });
   Mesh mesh;
   if (a.input.empty()) {
     // No input: a generated sample body, so a newcomer sees the whole job run.
@@ -78,9 +85,7 @@ void run_extract(const ExtractArgs& a) {
   } else {
     mesh = load_mesh(a.input);
   }
-  const Backend backend = a.backend == "tbb" ? Backend::Tbb : Backend::OpenCL;
-  const std::unique_ptr<LevelSetEngine> engine =
-      make_level_set_engine(backend, [&](const std::string& notice) { fmt::print(stderr, "bodyskel: {}\n", notice); });
+  const std::unique_ptr<LevelSetEngine> engine = engine_start.get();
   ExtractResult result = extract_skeleton(mesh, *engine, opt);
   result.timings.insert(result.timings.begin(), {"load", mesh.meta.load_seconds});
   OutputOptions out;
