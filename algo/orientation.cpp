@@ -39,6 +39,18 @@ std::vector<Vec3> area_samples(const Mesh& mesh) {
   double total = 0;
   for (double a : area) total += a;
   const double quantum = total / static_cast<double>(kAreaSamples);
+  // The sequence repeats every 4096 points: a table, since fmodf cost 8 % of the
+  // orientation at 100k triangles.
+  static const std::array<std::array<float, 2>, 4096> r2 = [] {
+    std::array<std::array<float, 2>, 4096> t;
+    for (size_t k = 0; k < t.size(); ++k) {
+      float u = std::fmod(0.5f + 0.75487766f * static_cast<float>(k), 1.0f);
+      float v = std::fmod(0.5f + 0.56984029f * static_cast<float>(k), 1.0f);
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      t[k] = {u, v};
+    }
+    return t;
+  }();
   std::vector<Vec3> out;
   out.reserve(kAreaSamples + mesh.triangles.size() / 64);
   double running = 0;
@@ -49,9 +61,7 @@ std::vector<Vec3> area_samples(const Mesh& mesh) {
     if (static_cast<double>(emitted) * quantum >= running) continue;
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     for (; static_cast<double>(emitted) * quantum < running; ++emitted) {
-      float u = std::fmod(0.5f + 0.75487766f * static_cast<float>(emitted % 4096), 1.0f);
-      float v = std::fmod(0.5f + 0.56984029f * static_cast<float>(emitted % 4096), 1.0f);
-      if (u + v > 1) u = 1 - u, v = 1 - v;
+      const auto [u, v] = r2[emitted % r2.size()];
       out.push_back(a + u * (b - a) + v * (c - a));
     }
   }
@@ -95,12 +105,16 @@ std::vector<Vec3> voxel_points(const Mesh& mesh, const std::vector<Vec3>& sample
   return out;
 }
 
+float median(std::vector<float> values) {
+  auto mid = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 float median_along(const std::vector<Vec3>& points, const Vec3& axis) {
   std::vector<float> c(points.size());
   for (size_t i = 0; i < points.size(); ++i) c[i] = axis.dot(points[i]);
-  auto mid = c.begin() + static_cast<long>(c.size() / 2);
-  std::nth_element(c.begin(), mid, c.end());
-  return *mid;
+  return median(std::move(c));
 }
 
 // Occupancy of `points` in cubic cells sized by their largest extent / `cells`, in the
@@ -129,6 +143,12 @@ struct GridFrame {
   std::vector<Vec3> local;  // points in the axes' frame
   Aabb box;                 // of `local`
   float size = 0;           // cell edge
+  // median_along(points, axes[0]), from the projections already made.
+  float median_x() const {
+    std::vector<float> x(local.size());
+    for (size_t i = 0; i < local.size(); ++i) x[i] = local[i].x();
+    return median(std::move(x));
+  }
 };
 
 GridFrame grid_frame(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
@@ -164,7 +184,7 @@ OccupancyGrid occupancy(const GridFrame& f, float x0, int nx) {
 // number of cells along x, the middle one straddling it), so the mirror is exact.
 double mirror_symmetry(const std::vector<Vec3>& points, const std::array<Vec3, 3>& axes, int cells) {
   const GridFrame f = grid_frame(points, axes, cells);
-  const float plane = median_along(points, axes[0]);
+  const float plane = f.median_x();
   const float half_width = std::max(plane - f.box.lo.x(), f.box.hi.x() - plane);
   const int nx = 2 * static_cast<int>(std::ceil(half_width / f.size)) + 1;
   return occupancy(f, plane - (static_cast<float>(nx / 2) + 0.5f) * f.size, nx).mirrored_iou(nx);
@@ -418,7 +438,7 @@ struct MirrorPlane {
 MirrorPlane mirror_plane(const std::vector<Vec3>& pts, const Vec3& lateral, const Vec3& up, float stature, int cells) {
   const GridFrame f = grid_frame(pts, {lateral, up.cross(lateral), up}, cells);
   const OccupancyGrid grid = occupancy(f, f.box.lo.x(), static_cast<int>(f.box.extent().x() / f.size) + 1);
-  const int centre = static_cast<int>(std::lround(2 * (median_along(pts, lateral) - f.box.lo.x()) / f.size));
+  const int centre = static_cast<int>(std::lround(2 * (f.median_x() - f.box.lo.x()) / f.size));
   const int reach = static_cast<int>(std::ceil(2 * 0.15f * stature / f.size));
   std::vector<double> score(2 * reach + 1);
   tbb::parallel_for(0, 2 * reach + 1, [&](int i) { score[i] = grid.mirrored_iou(centre - reach + i); });
