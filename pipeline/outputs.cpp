@@ -9,8 +9,11 @@
 #include "export/skin_weights.h"
 #include "io/file_util.h"
 
-#include <filesystem>
 #include <fmt/format.h>
+#include <tbb/task_group.h>
+
+#include <filesystem>
+#include <optional>
 #include <ostream>
 
 namespace bodyskel {
@@ -153,13 +156,19 @@ void write_outputs(const std::string& out_dir, const Mesh& mesh, const ExtractRe
     rig.unit_meters = mesh.meta.unit_meters;
     rig.unit_name = mesh.meta.unit_name;
     const std::string base = out_dir + "/" + opt.stem;
+    // The files are independent: the preview and the BVH are written beside the skin
+    // weights, the glTF beside the Collada file (the longest: 0.2 s at 1M triangles).
+    // (A writer that throws leaves the group's destructor to wait for the others.)
+    std::optional<SkinWeights> skin;
+    tbb::task_group writers;
+    if (opt.bvh) writers.run([&] { write_bvh(base + ".bvh", rig, *naming); });
+    if (opt.svg) writers.run([&] { write_preview_svg(out_dir + "/preview.svg", rig); });
     if (opt.glb || opt.dae) {
-      const SkinWeights skin = compute_skin_weights(rig);
-      if (opt.glb) write_glb(base + ".glb", rig, skin, *naming);
-      if (opt.dae) write_collada_rig(base + ".dae", rig, skin, *naming);
+      skin = compute_skin_weights(rig);
+      if (opt.glb) writers.run([&] { write_glb(base + ".glb", rig, *skin, *naming); });
+      if (opt.dae) write_collada_rig(base + ".dae", rig, *skin, *naming);
     }
-    if (opt.bvh) write_bvh(base + ".bvh", rig, *naming);
-    if (opt.svg) write_preview_svg(out_dir + "/preview.svg", rig);
+    writers.wait();
   }
   write_json(out_dir + "/joints.json", joints_json(mesh, r));
 }
