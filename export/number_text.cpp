@@ -13,6 +13,12 @@ void append_number(std::string& out, float x) {
   out.append(buf, static_cast<size_t>(r.ptr - buf));
 }
 
+void append_index(std::string& out, uint64_t x) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, static_cast<size_t>(r.ptr - buf));
+}
+
 void append_rounded(std::string& out, double x, int decimals) {
   const double scale = std::pow(10.0, decimals);
   double r = std::round(x * scale) / scale;

@@ -2,12 +2,16 @@
 // short as possible, since a dense scan's Collada file holds millions of them.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace bodyskel {
 
 // Appends the shortest text that reads back as exactly `x` (std::to_chars), "-0" as "0".
 void append_number(std::string& out, float x);
+
+// Appends the decimal digits of `x` (std::to_chars: no allocation, unlike std::to_string).
+void append_index(std::string& out, uint64_t x);
 
 // Appends `x` rounded to `decimals` places, trailing zeros dropped ("12.5", "3", "-0.25").
 void append_rounded(std::string& out, double x, int decimals);
