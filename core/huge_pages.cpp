@@ -19,18 +19,19 @@ ThpMode transparent_huge_page_mode() {
   return ThpMode::Unknown;
 }
 
-std::optional<std::string> huge_page_tunables(const char* current, ThpMode mode) {
-  if (mode != ThpMode::Madvise) return std::nullopt;
+std::optional<std::string> huge_page_tunables(const ProcessMemorySetup& setup) {
   constexpr const char* kTunable = "glibc.malloc.hugetlb";
-  if (current && std::strstr(current, kTunable)) return std::nullopt;
-  std::string value = current && *current ? std::string(current) + ":" : std::string();
+  if (setup.mode != ThpMode::Madvise || (setup.preload && *setup.preload) ||
+      (setup.tunables && std::strstr(setup.tunables, kTunable)))
+    return std::nullopt;
+  std::string value = setup.tunables && *setup.tunables ? std::string(setup.tunables) + ":" : std::string();
   return value + kTunable + "=1";
 }
 
 void restart_with_huge_pages(char** argv) {
 #ifdef __GLIBC__
   const std::optional<std::string> tunables =
-      huge_page_tunables(std::getenv("GLIBC_TUNABLES"), transparent_huge_page_mode());
+      huge_page_tunables({std::getenv("GLIBC_TUNABLES"), std::getenv("LD_PRELOAD"), transparent_huge_page_mode()});
   if (!tunables || setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);
   // Still here: exec failed. The variable stays set, so no child of ours tries again.

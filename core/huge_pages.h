@@ -12,8 +12,9 @@
 // glibc.malloc.hugetlb=1. Tunables are read once at start-up, so a program that wants
 // them restarts itself with the variable set, before any other work (no thread, no
 // OpenCL yet). A GLIBC_TUNABLES that names glibc.malloc.hugetlb already is left as it
-// is: glibc.malloc.hugetlb=0 turns this off (e.g. under valgrind, which a restart would
-// leave behind).
+// is: glibc.malloc.hugetlb=0 turns this off. Nor is a process restarted that runs with a
+// library preloaded (LD_PRELOAD): a tool such as valgrind would lose it, and a malloc
+// replacement does not read glibc's tunables.
 #pragma once
 
 #include <optional>
@@ -28,11 +29,18 @@ enum class ThpMode { Always, Madvise, Never, Unknown };
 // container without /sys).
 ThpMode transparent_huge_page_mode();
 
-// The GLIBC_TUNABLES value to restart with, given the current value (nullptr: unset) and
-// the mode: the current tunables plus glibc.malloc.hugetlb=1 in madvise mode; nullopt
-// when no restart helps (the mode already gives huge pages, or none, or glibc.malloc.hugetlb
-// is set, by the user or by an earlier restart).
-std::optional<std::string> huge_page_tunables(const char* current, ThpMode mode);
+// What the process runs with (environment values: nullptr where unset).
+struct ProcessMemorySetup {
+  const char* tunables = nullptr;  // GLIBC_TUNABLES
+  const char* preload = nullptr;   // LD_PRELOAD
+  ThpMode mode = ThpMode::Unknown;
+};
+
+// The GLIBC_TUNABLES value to restart with: the current tunables plus
+// glibc.malloc.hugetlb=1 in madvise mode; nullopt when no restart helps or is wanted (the
+// mode already gives huge pages, or none; glibc.malloc.hugetlb is set, by the user or by
+// an earlier restart; a library is preloaded).
+std::optional<std::string> huge_page_tunables(const ProcessMemorySetup& setup);
 
 // Restarts this process (/proc/self/exe, the same argv) with huge_page_tunables set, when
 // that returns a value and the C library is glibc; returns only when there is no restart
