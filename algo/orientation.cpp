@@ -3,6 +3,7 @@
 #include "algo/cross_sections.h"
 #include "core/error.h"
 #include "core/line_fit.h"
+#include "core/median.h"
 #include "core/radix_sort.h"
 
 #include <tbb/parallel_for.h>
@@ -105,16 +106,10 @@ std::vector<Vec3> voxel_points(const Mesh& mesh, const std::vector<Vec3>& sample
   return out;
 }
 
-float median(std::vector<float> values) {
-  auto mid = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
-
 float median_along(const std::vector<Vec3>& points, const Vec3& axis) {
   std::vector<float> c(points.size());
   for (size_t i = 0; i < points.size(); ++i) c[i] = axis.dot(points[i]);
-  return median(std::move(c));
+  return median(c);
 }
 
 // Occupancy of `points` in cubic cells sized by their largest extent / `cells`, in the
@@ -147,7 +142,7 @@ struct GridFrame {
   float median_x() const {
     std::vector<float> x(local.size());
     for (size_t i = 0; i < local.size(); ++i) x[i] = local[i].x();
-    return median(std::move(x));
+    return median(x);
   }
 };
 
