@@ -82,26 +82,25 @@ struct ArrayTexts {
   size_t weight_count = 0;
 };
 
+// "a0 a1 a2 b0 b1 b2 ...": the three values of every row, by `append`.
+template <typename Rows, typename Append>
+std::string triples(const Rows& rows, size_t chars_per_row, Append append) {
+  std::string out;
+  out.reserve(rows.size() * chars_per_row);
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (int k = 0; k < 3; ++k) {
+      if (r || k) out += ' ';
+      append(out, rows[r][k]);
+    }
+  return out;
+}
+
 ArrayTexts array_texts(const Mesh& mesh, const SkinWeights& skin) {
   ArrayTexts t;
   const auto used = [&](size_t i, int k) { return skin.weight[i][k] > 0.0f; };
   tbb::parallel_invoke(
-      [&] {
-        t.positions.reserve(mesh.positions.size() * 30);
-        for (size_t v = 0; v < mesh.positions.size(); ++v)
-          for (int k = 0; k < 3; ++k) {
-            if (v || k) t.positions += ' ';
-            append_number(t.positions, mesh.positions[v][k]);
-          }
-      },
-      [&] {
-        t.triangles.reserve(mesh.triangles.size() * 24);
-        for (size_t f = 0; f < mesh.triangles.size(); ++f)
-          for (int k = 0; k < 3; ++k) {
-            if (f || k) t.triangles += ' ';
-            append_index(t.triangles, mesh.triangles[f][k]);
-          }
-      },
+      [&] { t.positions = triples(mesh.positions, 30, [](std::string& out, float x) { append_number(out, x); }); },
+      [&] { t.triangles = triples(mesh.triangles, 24, [](std::string& out, uint32_t i) { append_index(out, i); }); },
       [&] {
         for (size_t i = 0; i < skin.joint.size(); ++i)
           for (int k = 0; k < 4; ++k)
