@@ -3,9 +3,9 @@
 // A dense scan's arrays (positions, triangles, the vertex adjacency, the BVH, the level
 // sets) are each touched once, fresh from the kernel, one 4 KiB page fault at a time. On
 // the 2-core CI machine (a VM, where a fault is dear) that was 46k faults and a third of
-// a 1M-triangle `bodyskel extract`, 40 % at 5M (2026-12-25). With 2 MiB pages the same
-// run takes 0.81 -> 0.55 s at 1M and 3.55 -> 2.2 s at 5M, joints bit-identical, peak
-// memory +2 %.
+// a 1M-triangle `bodyskel extract` (2026-12-25). With 2 MiB pages (13k faults) the
+// process takes 0.71 -> 0.50 s at 1M (joints.json only; 1.37 -> 0.99 s with every output)
+// and 3.49 -> 2.19 s at 5M, joints bit-identical, peak memory +4 %.
 //
 // Where the kernel gives huge pages only on request (THP mode "madvise", Debian's
 // default), glibc's malloc (>= 2.35) requests them when GLIBC_TUNABLES holds
