@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +14,7 @@ float median(std::span<const float> values) {
   if (*lo == *hi) return *lo;
   constexpr size_t kBins = 1024;
   const float low = *lo, scale = static_cast<float>(kBins) / (*hi - *lo);
+  if (!std::isfinite(scale)) return median_reference(values);  // a spread below float's range
   const auto bin = [&](float x) { return std::min(kBins - 1, static_cast<size_t>((x - low) * scale)); };
   std::array<uint32_t, kBins> count{};
   for (float x : values) ++count[bin(x)];

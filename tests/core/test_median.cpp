@@ -4,6 +4,7 @@
 #include "core/median.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -32,6 +33,13 @@ TEST(Median, MatchesNthElementWithTiesAndSkew) {
   outlier[17] = 1e6f;
   for (size_t i = 0; i < close.size(); ++i) close[i] = std::nextafter(1.0f, 2.0f) * (1.0f + 1e-7f * static_cast<float>(i % 13));
   for (const std::vector<float>* v : {&few, &outlier, &close}) EXPECT_EQ(median(*v), median_reference(*v));
+}
+
+TEST(Median, SpreadTooSmallForTheHistogram) {
+  // 1024 / (hi - lo) overflows: the reference decides.
+  const float tiny = std::numeric_limits<float>::denorm_min();
+  const std::vector<float> v = {0.0f, tiny, 2 * tiny, tiny, 0.0f};
+  EXPECT_EQ(median(v), median_reference(v));
 }
 
 TEST(Median, ConstantAndTwoValues) {
