@@ -14,7 +14,8 @@ float median(std::span<const float> values) {
   if (*lo == *hi) return *lo;
   constexpr size_t kBins = 1024;
   const float low = *lo, scale = static_cast<float>(kBins) / (*hi - *lo);
-  if (!std::isfinite(scale)) return median_reference(values);  // a spread below float's range
+  // A spread below or beyond float's range: the reference decides.
+  if (!(std::isfinite(scale) && scale > 0)) return median_reference(values);
   const auto bin = [&](float x) { return std::min(kBins - 1, static_cast<size_t>((x - low) * scale)); };
   std::array<uint32_t, kBins> count{};
   for (float x : values) ++count[bin(x)];

@@ -35,11 +35,15 @@ TEST(Median, MatchesNthElementWithTiesAndSkew) {
   for (const std::vector<float>* v : {&few, &outlier, &close}) EXPECT_EQ(median(*v), median_reference(*v));
 }
 
-TEST(Median, SpreadTooSmallForTheHistogram) {
+TEST(Median, SpreadOutsideTheHistogramsRange) {
   // 1024 / (hi - lo) overflows: the reference decides.
   const float tiny = std::numeric_limits<float>::denorm_min();
   const std::vector<float> v = {0.0f, tiny, 2 * tiny, tiny, 0.0f};
   EXPECT_EQ(median(v), median_reference(v));
+  // hi - lo overflows: the scale is 0 and x - lo infinite.
+  const float big = std::numeric_limits<float>::max();
+  const std::vector<float> w = {-big, big, 1.0f, -big, 0.5f};
+  EXPECT_EQ(median(w), median_reference(w));
 }
 
 TEST(Median, ConstantAndTwoValues) {
