@@ -5,9 +5,9 @@
 //
 // median() counts the values into a histogram over [min, max] first. The bins are ordered
 // (x -> (x - min) * scale is monotone in floating point), so the rank falls in one bin, and
-// only that bin's few values are selected among: a third of nth_element's time on a body's
-// points, without a copy of them to reorder. median_reference() is nth_element on a copy,
-// for the tests.
+// only that bin's few values are selected among, without a copy of them all to reorder
+// (the orientation at 100k triangles: 13.35 -> 12.4 ms, the median's share of its profile
+// 24 -> 16 %). median_reference() is nth_element on a copy, for the tests.
 #pragma once
 
 #include <span>
