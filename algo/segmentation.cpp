@@ -339,16 +339,26 @@ float pressed_dip(std::span<const Vec2> points, const Vec2& l, const Vec2& r) {
 // clothing shell hugs them (about 1.1).
 constexpr float kGarmentAreaRatio = 1.5f;
 
-// Legs a and b on the plane below `join`, the first where they share a component: their
-// sections' centres, and a leg's size for the tests over the join (half the smaller leg's
-// cross-section). On a plane above their join (`join` a crotch read over pressed thighs)
-// both are one section: its centre twice, and a quarter of it (half a thigh).
+// Legs a and b on the plane below `join`, the first where they share a component (or the
+// nearest below it that shows both): their sections' centres, and a leg's size for the
+// tests over the join (half the smaller leg's cross-section). On a plane above their join
+// (`join` a crotch read over pressed thighs) both are one section: its centre twice, and a
+// quarter of it (half a thigh).
 struct LegsBelowJoin {
   Vec2 a, b;
   float leg_area = 0;
 };
 LegsBelowJoin legs_below_join(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join) {
-  const uint32_t k = join - 1, owner_a = run.sweep.owner(a, k), owner_b = run.sweep.owner(b, k);
+  // A hole can empty a leg's section just below the join, the sweep bridging over it
+  // (SweepRun::last_section_plane): the nearest plane below that holds both.
+  const uint32_t lowest = std::max(run.sweep.components[a].birth_plane, run.sweep.components[b].birth_plane);
+  uint32_t k = join - 1;
+  const auto both_shown = [&](uint32_t q) {
+    return run.family_area(q, run.sweep.owner(a, q)) > 0 && run.family_area(q, run.sweep.owner(b, q)) > 0;
+  };
+  while (k > lowest && !both_shown(k)) --k;
+  if (!both_shown(k)) k = join - 1;
+  const uint32_t owner_a = run.sweep.owner(a, k), owner_b = run.sweep.owner(b, k);
   const float area_a = run.family_area(k, owner_a);
   return {run.family_section(k, owner_a).centre, run.family_section(k, owner_b).centre,
           owner_a == owner_b ? 0.25f * area_a : 0.5f * std::min(area_a, run.family_area(k, owner_b))};

@@ -1234,6 +1234,26 @@ TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
   }
 }
 
+TEST(Synthetic, LegsEmptiedJustBelowTheirJoinInsideASkirtAreMeasuredLower) {
+  // A T-pose with its knees together and its thighs pressed, under a skirt and clothing
+  // shells: inside the skirt one leg has no section on the plane below the knees' join
+  // (the sweep bridges over it), so the legs were measured as nothing there. The thighs
+  // over the join showed no dip, the crotch was read at the knees (26 % of the stature)
+  // and the right leg got no vertex: "not a standing humanoid". The legs are measured on
+  // the nearest plane below the join that holds both now.
+  ArchiveOptions archive = archive_40(202);
+  archive.body.cartoon = true;
+  archive.body.trait_probability = 0.7f;
+  archive.body.thigh_contact = 0.3f;
+  archive.body.knees_together = true;
+  archive.gen.artefacts = parse_artefacts("holes,skirt,shells,noise");
+  const auto [body, r] = extract_welded(archive, 39);
+  EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+  for (Joint j : {Joint::Pelvis, Joint::LeftHip, Joint::RightHip})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), 0.02f);
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
