@@ -297,6 +297,11 @@ constexpr float kPressedRise = 0.0005f;
 // short ends at a skirt's hem as often as at a crotch (measured 2026-12-24: scaled as
 // well, three skirted adults of 40 with pressed thighs read their crotch at the hem).
 constexpr float kAdultKneeHeight = 0.285f;
+// Over a hole at the crotch of pressed thighs, the pelvis's dip can stay just over
+// kPressedDip for a plane or two before it fades: up to this fraction of stature of such
+// planes, each shallower than the groove below the hole, may follow the hole at the run's
+// end.
+constexpr float kPelvisDipOverHole = 0.02f;
 
 // How far closed polygon `points` dips in front and behind between two lobes, the smaller
 // of the two dips. Lines across it run perpendicular to the segment from one leg's centre l
@@ -512,11 +517,21 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   } else if (!any_parted) {
     // No deeper dip beyond the knees (short legs: the knees' own dip fades all the way up
     // their thighs), but the run ends in a torn stretch with the groove still pressed below
-    // it (kPressedDip): a hole at the crotch, over which only the pelvis's faint dip went
-    // on (shallow planes, dropped from the run).
-    size_t torn_from = smooth.size();
+    // it (kPressedDip), beyond the knees' reach: a hole at the crotch, over which only the
+    // pelvis's faint dip went on (shallow planes, dropped from the run; or up to
+    // kPelvisDipOverHole of them just over kPressedDip, shallower than the groove below the
+    // hole, kept).
+    const size_t shallow_tail = run.planes_over(kPelvisDipOverHole);
+    size_t tail = 0;
+    while (tail < shallow_tail && tail < smooth.size() && !std::isnan(smooth[smooth.size() - 1 - tail])) ++tail;
+    const size_t torn_to = smooth.size() - tail;
+    size_t torn_from = torn_to;
     while (torn_from > 0 && std::isnan(smooth[torn_from - 1])) --torn_from;
-    if (torn_from < smooth.size() && torn_from > std::max<size_t>(knees, 1) && smooth[torn_from - 1] >= kPressedDip)
+    const bool fades_over = torn_from > 0 && std::all_of(smooth.begin() + torn_to, smooth.end(), [&](float d) {
+      return d < smooth[torn_from - 1];
+    });
+    if (torn_from < torn_to && fades_over && torn_from >= std::max<size_t>(knees, 1) &&
+        smooth[torn_from - 1] >= kPressedDip)
       out.crotch = join + static_cast<uint32_t>(torn_from);
   }
   return out;

@@ -1184,7 +1184,15 @@ TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
   // hole's torn planes, over which only the pelvis's faint dip goes on. The crotch was read
   // at the knees, below the plausible 20 %, and placed by proportions (hips 13-15 % of the
   // stature off). A run that ends in a torn stretch with the groove still pressed below
-  // it now reads the crotch in the hole.
+  // it now reads the crotch in the hole. Under a skirt (archive 194, read inside it) the
+  // pelvis's dip over the hole stayed a plane over kPressedDip, so the run went on past
+  // the hole: hips 12.8 % off; a plane or two shallower than the groove below the hole may
+  // follow it now.
+  ArchiveOptions skirted = archive_40(194);
+  skirted.gen.target_triangles = 60000;
+  skirted.body.trait_probability = 0.7f;
+  skirted.body.thigh_contact = 0.5f;
+  skirted.artefact_probability = 0.7f;
   ArchiveOptions t_poses = archive_40(170);
   t_poses.body.pose = Pose::T;
   t_poses.body.trait_probability = 0.8f;
@@ -1195,12 +1203,12 @@ TEST(Synthetic, ShortPressedThighsWithAHoleAtTheCrotchAreReadInIt) {
   hands.body.touch = Touch::HandsOnThighs;
   hands.body.thigh_contact = 0.6f;
   hands.artefact_probability = 0.5f;
-  for (ArchiveOptions* archive : {&t_poses, &hands}) {
+  for (ArchiveOptions* archive : {&t_poses, &hands, &skirted}) {
     archive->body.cartoon = true;
-    archive->body.hair = Hair::Pigtails;
+    archive->body.hair = archive == &skirted ? Hair::None : Hair::Pigtails;
     archive->gen.artefacts = Artefacts::all();
   }
-  for (const auto& [archive, index] : {std::pair{t_poses, 35u}, std::pair{hands, 0u}}) {
+  for (const auto& [archive, index] : {std::pair{t_poses, 35u}, std::pair{hands, 0u}, std::pair{skirted, 36u}}) {
     SCOPED_TRACE(body_name(archive, index));
     const auto [body, r] = extract_welded(archive, index);
     EXPECT_NE(r.segmentation.crotch_source, "proportions");
