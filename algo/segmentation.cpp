@@ -297,11 +297,15 @@ constexpr float kPressedRise = 0.0005f;
 // short ends at a skirt's hem as often as at a crotch (measured 2026-12-24: scaled as
 // well, three skirted adults of 40 with pressed thighs read their crotch at the hem).
 constexpr float kAdultKneeHeight = 0.285f;
-// Over a hole at the crotch of pressed thighs, the pelvis's dip can stay just over
-// kPressedDip for a plane or two before it fades: up to this fraction of stature of such
-// planes, each shallower than the groove below the hole, may follow the hole at the run's
-// end.
-constexpr float kPelvisDipOverHole = 0.02f;
+// Over a hole at the crotch of pressed thighs the pelvis's dip goes on over kPressedDip
+// as it does over any crotch (4-10 planes of 100, 12-13 on thick-thighed cartoons; see
+// kPressedDip), fading: up to this fraction of stature of such planes, each no deeper
+// than the one below and shallower than the groove below the hole, may follow the hole
+// at the run's end. Measured 2026-12-25 on 760 bodies of 19 sweep archives (pressed
+// thighs, knees together, skirts, holes): 0.1 read 4 bodies differently, each better
+// (mean core 3.3-6.3 -> 1.0-3.0 %; a hole at the crotch under 1-7 planes of fading dip),
+// 0.02 only the one with a single plane.
+constexpr float kPelvisDipOverHole = 0.1f;
 
 // How far closed polygon `points` dips in front and behind between two lobes, the smaller
 // of the two dips. Lines across it run perpendicular to the segment from one leg's centre l
@@ -518,18 +522,17 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
     // No deeper dip beyond the knees (short legs: the knees' own dip fades all the way up
     // their thighs), but the run ends in a torn stretch with the groove still pressed below
     // it (kPressedDip), beyond the knees' reach: a hole at the crotch, over which only the
-    // pelvis's faint dip went on (shallow planes, dropped from the run; or up to
-    // kPelvisDipOverHole of them just over kPressedDip, shallower than the groove below the
-    // hole, kept).
+    // pelvis's faint dip went on (shallow planes, dropped from the run; or a fading tail of
+    // them over kPressedDip, kPelvisDipOverHole at most, kept).
     const size_t shallow_tail = run.planes_over(kPelvisDipOverHole);
     size_t tail = 0;
     while (tail < shallow_tail && tail < smooth.size() && !std::isnan(smooth[smooth.size() - 1 - tail])) ++tail;
     const size_t torn_to = smooth.size() - tail;
     size_t torn_from = torn_to;
     while (torn_from > 0 && std::isnan(smooth[torn_from - 1])) --torn_from;
-    const bool fades_over = torn_from > 0 && std::all_of(smooth.begin() + torn_to, smooth.end(), [&](float d) {
-      return d < smooth[torn_from - 1];
-    });
+    bool fades_over = torn_from > 0;
+    for (size_t i = torn_to; i < smooth.size() && fades_over; ++i)
+      fades_over = smooth[i] < smooth[torn_from - 1] && (i == torn_to || smooth[i] <= smooth[i - 1]);
     if (torn_from < torn_to && fades_over && torn_from >= std::max<size_t>(knees, 1) &&
         smooth[torn_from - 1] >= kPressedDip)
       out.crotch = join + static_cast<uint32_t>(torn_from);
