@@ -669,9 +669,18 @@ float arm_inner_x(const SweepRun& run, uint32_t c) {
   return inner;
 }
 
+// The arm's underside on a lateral plane (canonical x), the lowest of it there and on
+// every plane between there and the shoulder boundary.
+struct UndersideSample {
+  float x = 0, z = 0;
+};
+
 struct LateralBoundary {
   float x = 0;          // canonical x of the shoulder boundary plane
   float underside = 0;  // height of the arm's underside just outside it
+  // Outward from the boundary, past the kUndersidePlanes next to it (which can hold the
+  // trunk's flank): an arm held below horizontal hangs lower towards the hand.
+  std::vector<UndersideSample> outward;
 };
 
 // Planes past the hand before the lateral sweep tests for the trunk's jump in area.
@@ -732,21 +741,27 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
       continue;
     }
     // The arm's regions on the planes before (in-plane axes (y, z) for x slices).
+    const auto canonical_x = [&](uint32_t i) { return side == kRight ? -run.spacing.value(i) : run.spacing.value(i); };
     std::vector<float> lows;
-    for (uint32_t i = k - 1; i > comps[hand].birth_plane && lows.size() < kUndersidePlanes; --i) {
+    LateralBoundary out{canonical_x(k), 0, {}};
+    for (uint32_t i = k - 1; i > comps[hand].birth_plane; --i) {
       float low = std::numeric_limits<float>::infinity();
       // e2 is +z or -z depending on the sweep's direction.
       run.for_family(i, run.sweep.owner(hand, i),
                      [&](const Region& r) { low = std::min({low, r.lo.y() * e2z, r.hi.y() * e2z}); });
-      if (low < std::numeric_limits<float>::infinity()) lows.push_back(low);
+      if (low == std::numeric_limits<float>::infinity()) continue;
+      if (lows.size() < kUndersidePlanes) {
+        lows.push_back(low);
+      } else {
+        out.outward.push_back({canonical_x(i), out.outward.empty() ? low : std::min(low, out.outward.back().z)});
+      }
     }
     if (lows.empty()) return std::nullopt;
     const float last = lows.front();
     std::nth_element(lows.begin(), lows.begin() + static_cast<long>(lows.size() / 2), lows.end());
     const float median = lows[lows.size() / 2];
-    const float value = run.spacing.value(k);
-    return LateralBoundary{side == kRight ? -value : value,
-                           std::abs(last - median) > kUndersideJump * stature ? median : last};
+    out.underside = std::abs(last - median) > kUndersideJump * stature ? median : last;
+    return out;
   }
   return std::nullopt;
 }
@@ -984,6 +999,7 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       slant[kLeft] && slant[kRight] && std::abs(*slant[kLeft] - *slant[kRight]) < kMirroredArmsDegrees;
   if (mirrored) slant[kLeft] = slant[kRight] = 0.5f * (*slant[kLeft] + *slant[kRight]);
   bool refused[2] = {false, false};
+  std::vector<UndersideSample> outward_underside[2];  // lateral arms'
   for (int side : {kLeft, kRight}) {
     if (sliced[side]) {
       seg.armpit_z[side] = run.spacing.value(run.sweep.components[reading.arm[side]].merge_plane);
@@ -1003,7 +1019,10 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
                                                  " arm: neither horizontal nor lateral slices cut one off the trunk");
     seg.arm_method[side] = sliced[side] ? ArmMethod::Raised : ArmMethod::Lateral;
     seg.shoulder_boundary_x[side] = boundary->x;
-    if (!sliced[side]) seg.armpit_z[side] = boundary->underside;
+    if (!sliced[side]) {
+      seg.armpit_z[side] = boundary->underside;
+      outward_underside[side] = std::move(boundary->outward);
+    }
   }
   // A raised arm whose own boundary was refused takes its mirrored twin's, reflected in
   // the mirror plane (x = 0), where that lies medial of its own armpit crease.
@@ -1026,15 +1045,26 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
 
   // Where a lateral (T-pose) or raised arm is: beyond its shoulder boundary; a T-pose arm
   // down to just below its underside there (not the hips, which can reach as far out as
-  // the armpit), a raised arm down to its horizontal cut (below it the cut arm's regions
-  // hold it, and the chest's side beyond the boundary stays torso).
+  // the armpit), or farther out below the underside towards the hand of an arm held below
+  // horizontal (LateralBoundary::outward); a raised arm down to its horizontal cut (below
+  // it the cut arm's regions hold it, and the chest's side beyond the boundary stays
+  // torso).
   auto lateral_arm = [&](float x, float z) -> std::optional<int> {
     for (int side : {kLeft, kRight}) {
       if (seg.arm_method[side] == ArmMethod::Vertical) continue;
-      const float lowest = seg.arm_method[side] == ArmMethod::Lateral ? seg.armpit_z[side] - opt.armpit_margin * stature
-                                                                       : seg.armpit_z[side] - 0.5f * run.spacing.step;
-      if (z > lowest && (side == kRight ? x > seg.shoulder_boundary_x[side] : x < seg.shoulder_boundary_x[side]))
-        return side;
+      const float out = side == kRight ? x : -x;  // distance from the mirror plane on the arm's side
+      if (!(out > (side == kRight ? seg.shoulder_boundary_x[side] : -seg.shoulder_boundary_x[side]))) continue;
+      float lowest = seg.armpit_z[side] - 0.5f * run.spacing.step;
+      if (seg.arm_method[side] == ArmMethod::Lateral) {
+        const std::vector<UndersideSample>& under = outward_underside[side];
+        // The last sample at or inside x (the samples run outward).
+        const auto past = std::partition_point(under.begin(), under.end(), [&](const UndersideSample& u) {
+          return (side == kRight ? u.x : -u.x) <= out;
+        });
+        lowest = std::min(seg.armpit_z[side], past == under.begin() ? seg.armpit_z[side] : std::prev(past)->z) -
+                 opt.armpit_margin * stature;
+      }
+      if (z > lowest) return side;
     }
     return std::nullopt;
   };

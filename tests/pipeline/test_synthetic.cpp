@@ -1271,6 +1271,40 @@ TEST(Synthetic, LegsEmptiedJustBelowTheirJoinInsideASkirtAreMeasuredLower) {
   EXPECT_LT(mean_joint_error(body, r), 0.02f);
 }
 
+TEST(Synthetic, ArmHeldBelowHorizontalKeepsItsHandBeyondTheShoulderBoundary) {
+  // A-poses with the arms held out so far that the horizontal slices cut no arm off (the
+  // hand less than min_arm_length below the armpit) take the lateral sweep's boundary, as a
+  // T-pose does, and beyond it the arm down to just under its underside at the boundary.
+  // These arms slope down to the hand, which hung below that and went to the torso: the
+  // wrist or the hand 5-9 % of the stature off, or (a hand in a shell of its own) the
+  // torso's skeleton running out to it and the chest on it, 26 % off. Beyond the boundary
+  // the arm reaches down to its underside on each lateral plane out to there now.
+  ArchiveOptions a_poses = archive_40(156);
+  a_poses.gen.target_triangles = 20000;
+  a_poses.body.pose = Pose::A;
+  a_poses.body.trait_probability = 1.0f;
+  a_poses.body.thigh_contact = 1.0f;
+  a_poses.body.knees_together = true;
+  a_poses.gen.artefacts = Artefacts::all();
+  a_poses.artefact_probability = 0.5f;
+  ArchiveOptions cartoons = archive_40(196);
+  cartoons.body.pose = Pose::A;
+  cartoons.body.cartoon = true;
+  cartoons.body.knees_together = true;
+  cartoons.body.trait_probability = 1.0f;
+  cartoons.gen.artefacts = Artefacts::all();
+  for (const auto& [archive, index] : {std::pair{a_poses, 2u}, std::pair{cartoons, 20u}, std::pair{cartoons, 25u},
+                                       std::pair{cartoons, 28u}}) {
+    SCOPED_TRACE(body_name(archive, index));
+    const auto [body, r] = extract_welded(archive, index);
+    EXPECT_TRUE(r.segmentation.arm_method[0] == ArmMethod::Lateral || r.segmentation.arm_method[1] == ArmMethod::Lateral);
+    // Measured 2026-12-25: wrists and hands 0.1-3.3 %, chests 2.4-3.9 % of the stature.
+    for (Joint j : {Joint::LeftWrist, Joint::LeftHand, Joint::RightWrist, Joint::RightHand})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+    EXPECT_LT((r.joints[Joint::Chest] - body.joints[Joint::Chest]).norm(), 0.05f * r.frame.stature);
+  }
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
