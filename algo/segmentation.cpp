@@ -23,8 +23,13 @@ constexpr uint32_t kNone = UINT32_MAX;
 // to the legs may start and still count as body.
 constexpr float kUnlinkedOffCentre = 0.05f;
 // How far above the lowest one (fraction of stature) a support's first section may lie:
-// the feet of a standing body both reach the floor, one perhaps lifted a little.
-constexpr float kSupportBand = 0.05f;
+// the feet of a standing body both reach the floor, one perhaps lifted a little (a leg
+// 10 % longer than its twin lifts the other foot 5 % of the stature; a hole in that sole
+// moves its first closed section 1-3 % higher), and a cartoon's hands hang no lower than
+// 15 %. 0.05 took such a lifted foot for no support (measured 2026-12-25: one body of 1400
+// in 27 sweep archives and 5 comparison sets reads differently at 0.08, 7.4 -> 0.95 %
+// mean core).
+constexpr float kSupportBand = 0.08f;
 constexpr int kLeft = 0, kRight = 1;
 
 Part arm_part(int side) { return side == kLeft ? Part::LeftArm : Part::RightArm; }

@@ -1305,6 +1305,24 @@ TEST(Synthetic, ArmHeldBelowHorizontalKeepsItsHandBeyondTheShoulderBoundary) {
   }
 }
 
+TEST(Synthetic, FootLiftedOffTheFloorWithAHoleInItsSoleIsASupport) {
+  // Arms down, hands on the thighs, a skirt and clothing shells: its right leg is 9 %
+  // longer, so the left foot hangs 5 % of the stature off the floor, and a hole in its sole
+  // moved its first section higher still. The supports were looked for within 5 % of the
+  // floor: one leg, "one cross-section at the floor", the crotch from proportions and the
+  // arms taken for a T-pose's (shoulders 28 % off).
+  ArchiveOptions archive = archive_40(213);
+  archive.body.pose = Pose::Down;
+  archive.body.cartoon = true;
+  archive.body.touch = Touch::HandsOnThighs;
+  archive.body.trait_probability = 0.8f;
+  archive.gen.artefacts = parse_artefacts("skirt,shells,holes");
+  const auto [body, r] = extract_welded(archive, 27);
+  EXPECT_NE(r.segmentation.crotch_source, "proportions");
+  for (int side : {0, 1}) EXPECT_EQ(r.segmentation.arm_method[side], ArmMethod::Vertical);
+  EXPECT_LT(mean_joint_error(body, r), 0.02f);
+}
+
 TEST(Synthetic, HairHangingBehindTheHeadIsNoArm) {
   // A ponytail or pigtails hanging 0.1 of the stature from the back of the head are born
   // below it and join the trunk above the crotch, as an arm does, and later than the arm on
