@@ -300,7 +300,11 @@ constexpr float kPressedRise = 0.0005f;
 // the stature, its knees at 0.18), and their knees' contact with them: the reach scales by
 // the join's height over kAdultKneeHeight, never up. kMinPressedRun does not: a run that
 // short ends at a skirt's hem as often as at a crotch (measured 2026-12-24: scaled as
-// well, three skirted adults of 40 with pressed thighs read their crotch at the hem).
+// well, three skirted adults of 40 with pressed thighs read their crotch at the hem);
+// inside the skirt (the inner shells, which drop its loop) it scales too: a cartoon's
+// pressed thighs under a skirt ran 10 planes from their join to a hole at the crotch
+// (measured 2026-12-25: one body of 1520 in 30 sweep archives and 5 comparison sets reads
+// differently, 5.7 -> 1.5 % mean core).
 constexpr float kAdultKneeHeight = 0.285f;
 // Over a hole at the crotch of pressed thighs the pelvis's dip goes on over kPressedDip
 // as it does over any crotch (4-10 planes of 100, 12-13 on thick-thighed cartoons; see
@@ -483,7 +487,8 @@ TwoThighs crotch_over_pressed_thighs(const SweepRun& run, uint32_t a, uint32_t b
   out.end = join + static_cast<uint32_t>(dips.size());
   const float leg_scale = std::min(1.0f, run.planes[join].value / (kAdultKneeHeight * run.stature));
   const size_t knees = run.planes_over(leg_scale * kThighReach);
-  if (dips.size() < run.planes_over(kMinPressedRun) || out.end == run.spacing.count || dips.size() <= knees) return out;
+  const float min_run = run.inner ? leg_scale * kMinPressedRun : kMinPressedRun;
+  if (dips.size() < run.planes_over(min_run) || out.end == run.spacing.count || dips.size() <= knees) return out;
   // Each dip of a whole pressed section the mean of those of its plane and its neighbours:
   // noise makes a dip jump by a plane.
   std::vector<float> smooth = dips;

@@ -1305,6 +1305,26 @@ TEST(Synthetic, ArmHeldBelowHorizontalKeepsItsHandBeyondTheShoulderBoundary) {
   }
 }
 
+TEST(Synthetic, ShortPressedThighsInsideASkirtNeedNoAdultsRun) {
+  // A cartoon A-pose with legs of 0.30 of its stature, knees together and thighs pressed
+  // over most of their length under a skirt: inside it the two-thigh sections ran 10
+  // planes from the knees' join (16 % of the stature) to a hole at the crotch, under the
+  // 12 an adult's run needs, so the join was read as the crotch and, below the plausible
+  // 20 %, the hips came from proportions (17 % off). Inside the skirt, where no hem ends a
+  // run, the run scales with the legs.
+  ArchiveOptions archive = archive_40(214);
+  archive.body.cartoon = true;
+  archive.body.knees_together = true;
+  archive.body.thigh_contact = 0.8f;
+  archive.body.trait_probability = 0.6f;
+  archive.gen.artefacts = parse_artefacts("holes,skirt,noise");
+  const auto [body, r] = extract_welded(archive, 18);
+  EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+  for (Joint j : {Joint::LeftHip, Joint::RightHip})
+    EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+  EXPECT_LT(mean_joint_error(body, r), 0.025f);  // measured 2026-12-25: 0.021 (0.054 before)
+}
+
 TEST(Synthetic, FootLiftedOffTheFloorWithAHoleInItsSoleIsASupport) {
   // Arms down, hands on the thighs, a skirt and clothing shells: its right leg is 9 %
   // longer, so the left foot hangs 5 % of the stature off the floor, and a hole in its sole
