@@ -384,6 +384,21 @@ ArchiveOptions elbows_on_waist_archive() {
   return archive;
 }
 
+// A-poses with every trait, knees together and thighs pressed over their whole length:
+// `gen --count 40 --tris 20000 --random-frame --seed 156 --pose a --traits 1
+// --thigh-contact 1 --knees-together --artefacts all --artefact-prob 0.5`.
+ArchiveOptions pressed_a_poses_archive() {
+  ArchiveOptions archive = archive_40(156);
+  archive.gen.target_triangles = 20000;
+  archive.body.pose = Pose::A;
+  archive.body.trait_probability = 1.0f;
+  archive.body.thigh_contact = 1.0f;
+  archive.body.knees_together = true;
+  archive.gen.artefacts = Artefacts::all();
+  archive.artefact_probability = 0.5f;
+  return archive;
+}
+
 // "archive S body I", for a trace.
 std::string body_name(const ArchiveOptions& archive, uint32_t index) {
   return "archive " + std::to_string(archive.seed) + " body " + std::to_string(index);
@@ -1233,14 +1248,7 @@ TEST(Synthetic, KneesAndThighsPressedUnderASkirtAreFoundInsideIt) {
   // pelvis 11 %, hips 9 % of it off). The garment verdict measured the legs on the plane
   // below that crotch, which holds both in one section: their centres coincided, and the
   // thighs inside the skirt showed no dip. It measures them below their join now.
-  ArchiveOptions archive = archive_40(156);
-  archive.gen.target_triangles = 20000;
-  archive.body.pose = Pose::A;
-  archive.body.trait_probability = 1.0f;
-  archive.body.thigh_contact = 1.0f;
-  archive.body.knees_together = true;
-  archive.gen.artefacts = Artefacts::all();
-  archive.artefact_probability = 0.5f;
+  const ArchiveOptions archive = pressed_a_poses_archive();
   for (uint32_t index : {13u, 38u}) {
     SCOPED_TRACE("body " + std::to_string(index));
     const auto [body, r] = extract_welded(archive, index);
@@ -1279,14 +1287,7 @@ TEST(Synthetic, ArmHeldBelowHorizontalKeepsItsHandBeyondTheShoulderBoundary) {
   // wrist or the hand 5-9 % of the stature off, or (a hand in a shell of its own) the
   // torso's skeleton running out to it and the chest on it, 26 % off. Beyond the boundary
   // the arm reaches down to its underside on each lateral plane out to there now.
-  ArchiveOptions a_poses = archive_40(156);
-  a_poses.gen.target_triangles = 20000;
-  a_poses.body.pose = Pose::A;
-  a_poses.body.trait_probability = 1.0f;
-  a_poses.body.thigh_contact = 1.0f;
-  a_poses.body.knees_together = true;
-  a_poses.gen.artefacts = Artefacts::all();
-  a_poses.artefact_probability = 0.5f;
+  const ArchiveOptions a_poses = pressed_a_poses_archive();
   ArchiveOptions cartoons = archive_40(196);
   cartoons.body.pose = Pose::A;
   cartoons.body.cartoon = true;
