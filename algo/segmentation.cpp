@@ -194,7 +194,11 @@ constexpr float kContactOffset = 0.06f;
 // (fraction of stature) from its armpit down to its lowest section, the piece below the
 // contact included: a hanging arm measures about 0.38 from axilla to fingertips (Winter),
 // a child's or a cartoon's about 0.3. Shorter ones are sections of a torn chest or of a
-// clothing shell on a T-pose, which the lateral sweep reads.
+// clothing shell on a T-pose, which the lateral sweep reads. A body whose crotch lies below
+// SegmentationOptions::proportional_crotch (a cartoon's short legs) has short arms too, and
+// the span scales down with it: cartoons' arms of 0.26 of the stature with the elbows on
+// the waist spanned 0.23 (measured 2026-12-25: two bodies of 1700 in 34 sweep archives and
+// 5 comparison sets read differently, 2.5 -> 1.1 and 3.2 -> 1.4 % mean core).
 constexpr float kMinHangingArmSpan = 0.25f;
 
 // A piece below a contact is the same limb's hand or forearm: its mean section is at most
@@ -857,7 +861,9 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
   Sweep first = std::exchange(run.sweep, sweep_components(run.planes, run.spacing.step, run.sweep_options));
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
-  const uint32_t min_span = run.planes_over(kMinHangingArmSpan);
+  // Short legs, short arms (kMinHangingArmSpan).
+  const float legs = split.crotch_ok() ? static_cast<float>(split.crotch_plane) / run.spacing.count : 1.0f;
+  const uint32_t min_span = run.planes_over(kMinHangingArmSpan * std::min(1.0f, legs / opt.proportional_crotch));
   bool explains = plain.crotch_ok() && split.crotch_ok();
   bool more = false;
   for (int side : {kLeft, kRight}) {

@@ -1326,6 +1326,31 @@ TEST(Synthetic, ShortPressedThighsInsideASkirtNeedNoAdultsRun) {
   EXPECT_LT(mean_joint_error(body, r), 0.025f);  // measured 2026-12-25: 0.021 (0.054 before)
 }
 
+TEST(Synthetic, ShortArmsWithTheElbowsOnTheWaistAreReadAboveTheContact) {
+  // Cartoons with arms of 0.26-0.34 of their stature, arms down and elbows on the waist:
+  // above the contact the upper arms split off the trunk, but the arm from armpit to
+  // fingertips spanned under the 0.25 of the stature an arm found only where sections
+  // split must (an adult's 0.38), so the armpits were read at the elbows (shoulders 14-17 %
+  // off). The span scales with the legs now.
+  ArchiveOptions knees = archive_40(217);
+  knees.body.pose = Pose::Down;
+  knees.body.touch = Touch::ElbowsOnWaist;
+  knees.body.cartoon = true;
+  knees.body.knees_together = true;
+  knees.body.trait_probability = 0.7f;
+  knees.gen.artefacts = Artefacts::all();
+  knees.artefact_probability = 0.6f;
+  ArchiveOptions shells = archive_40(223);
+  shells.body.pose = Pose::Down;
+  shells.body.touch = Touch::ElbowsOnWaist;
+  shells.body.cartoon = true;
+  shells.body.trait_probability = 0.6f;
+  shells.gen.artefacts = parse_artefacts("shells,holes,noise");
+  for (const auto& [archive, index] : {std::pair{knees, 12u}, std::pair{shells, 7u}})
+    expect_joints_within(archive, index, {Joint::LeftShoulder, Joint::RightShoulder, Joint::LeftElbow, Joint::RightElbow},
+                         0.05f);
+}
+
 TEST(Synthetic, FootLiftedOffTheFloorWithAHoleInItsSoleIsASupport) {
   // Arms down, hands on the thighs, a skirt and clothing shells: its right leg is 9 %
   // longer, so the left foot hangs 5 % of the stature off the floor, and a hole in its sole
