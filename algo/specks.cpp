@@ -1,9 +1,12 @@
 #include "algo/specks.h"
 
+#include "algo/mesh_bvh.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace bodyskel {
 
@@ -62,6 +65,79 @@ Remains without_ground(const Mesh& mesh, const GroundPlane& ground) {
   return out;
 }
 
+// Kept pieces apart from the largest's group that are of a body's size, by the touch test
+// of SpeckOptions::separate_gap; 0 at once where no piece but the largest is that large.
+uint32_t separate_bodies(const Mesh& mesh, const Components& comps, const std::vector<Aabb>& box,
+                         const std::vector<uint8_t>& keep, uint32_t largest, const SpeckOptions& opt) {
+  const float body_size = opt.separate_body_size * box[largest].diagonal();
+  std::vector<uint32_t> pieces;  // kept, in component order
+  bool candidate = false;
+  for (uint32_t c = 0; c < comps.count; ++c)
+    if (keep[c]) {
+      pieces.push_back(c);
+      candidate = candidate || (c != largest && box[c].diagonal() >= body_size);
+    }
+  if (!candidate) return 0;
+  // Each piece as a mesh of its own, with its BVH.
+  std::vector<uint32_t> slot(comps.count, UINT32_MAX), local(mesh.vertex_count());
+  std::vector<Mesh> part(pieces.size());
+  for (size_t i = 0; i < pieces.size(); ++i) slot[pieces[i]] = static_cast<uint32_t>(i);
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if (const uint32_t i = slot[comps.vertex_component[v]]; i != UINT32_MAX) {
+      local[v] = part[i].vertex_count();
+      part[i].positions.push_back(mesh.positions[v]);
+    }
+  for (const Tri& t : mesh.triangles)
+    if (const uint32_t i = slot[comps.vertex_component[t[0]]]; i != UINT32_MAX)
+      part[i].triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+  // Each piece's BVH when first asked for.
+  std::vector<std::optional<TriangleBvh>> bvh(pieces.size());
+  const auto tree = [&](size_t i) -> const TriangleBvh& {
+    if (!bvh[i]) bvh[i].emplace(part[i]);
+    return *bvh[i];
+  };
+  const float gap = opt.separate_gap * box[largest].diagonal();
+  const auto grown = [&](size_t i) {
+    Aabb b = box[pieces[i]];
+    b.extend(b.lo - Vec3::Constant(gap)), b.extend(b.hi + Vec3::Constant(gap));
+    return b;
+  };
+  // Only the vertices within `gap` of the other piece's box can touch it.
+  const auto reaches = [&](size_t from, size_t to) {
+    const Aabb near = grown(to);
+    return std::any_of(part[from].positions.begin(), part[from].positions.end(), [&](const Vec3& p) {
+      return (p.array() >= near.lo.array()).all() && (p.array() <= near.hi.array()).all() &&
+             tree(to).nearest(p).distance <= gap;
+    });
+  };
+  // Union-find over the pieces that touch.
+  std::vector<uint32_t> group(pieces.size());
+  for (size_t i = 0; i < group.size(); ++i) group[i] = static_cast<uint32_t>(i);
+  const auto root = [&](uint32_t i) {
+    while (group[i] != i) i = group[i] = group[group[i]];
+    return i;
+  };
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const Aabb reach = grown(i);
+    for (size_t j = i + 1; j < pieces.size(); ++j)
+      if (root(static_cast<uint32_t>(i)) != root(static_cast<uint32_t>(j)) && reach.overlaps(box[pieces[j]])) {
+        // The smaller piece's tree first: the larger's may then never be built.
+        const bool i_smaller = part[i].triangle_count() < part[j].triangle_count();
+        const size_t small = i_smaller ? i : j, large = i_smaller ? j : i;
+        if (reaches(large, small) || reaches(small, large))
+          group[root(static_cast<uint32_t>(j))] = root(static_cast<uint32_t>(i));
+      }
+  }
+  std::vector<uint8_t> counted(pieces.size(), 0);
+  const uint32_t body = root(slot[largest]);
+  uint32_t separate = 0;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const uint32_t g = root(static_cast<uint32_t>(i));
+    if (g != body && !counted[g] && box[pieces[i]].diagonal() >= body_size) counted[g] = 1, ++separate;
+  }
+  return separate;
+}
+
 }  // namespace
 
 BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
@@ -115,6 +191,7 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
     beneath[c] = large && beneath[c];
     sheet[c] = large && sheet[c] && !beneath[c];
   }
+  out.separate_bodies = separate_bodies(mesh, comps, box, keep, largest, opt);
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
   if (!out.dropped_any()) return out;
   out.dropped_sheets = static_cast<uint32_t>(std::count(sheet.begin(), sheet.end(), 1));

@@ -28,6 +28,17 @@ struct SpeckOptions {
   // one. Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
   // flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's shell more.
   float flat_ratio = 0.02f;
+  // A second body: two people scanned side by side, or the body beside an object nearly as
+  // large (a chair, a mannequin). The kept pieces are grouped by touch (some vertex of one
+  // within separate_gap times the largest piece's diagonal of the other's surface, either
+  // way: clothing shells, a held prop); a group apart from the largest piece's that holds
+  // a piece of at least separate_body_size times the largest's diagonal is a second body,
+  // counted in BodyPieces::separate_bodies (extract_skeleton refuses such a mesh rather
+  // than read the two as one; boxes of two bodies a step apart overlap, so the boxes'
+  // test above cannot tell). Defaults 0.6 (a child beside an adult measures 0.6-0.7) and
+  // 0.03 (5 cm at 1.8 m; clothing shells lie within 2 % of the stature of the skin).
+  float separate_body_size = 0.6f;
+  float separate_gap = 0.03f;
   // The ground plane's triangles go first (find_ground_plane), then the pieces are judged
   // on what is left.
   GroundPlaneOptions ground;
@@ -47,6 +58,8 @@ struct BodyPieces {
   uint32_t dropped_sheet_vertices = 0;
   uint32_t dropped_beneath = 0;   // of dropped_pieces, those wholly beneath the ground plane
   uint32_t dropped_beneath_vertices = 0;
+  uint32_t separate_bodies = 0;   // groups of kept pieces of a body's size apart from the
+                                  // body (SpeckOptions::separate_body_size)
   bool dropped_any() const { return ground_triangles > 0 || dropped_pieces > 0; }
 };
 

@@ -56,6 +56,10 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   ExtractResult r;
   StageClock clock(r.timings);
   const BodyPieces pieces = drop_specks(mesh);
+  if (pieces.separate_bodies)
+    throw NotHumanoidError("pieces", "besides the body the mesh holds " + std::to_string(pieces.separate_bodies) +
+                                         " more piece(s) of a body's size apart from it (two people side by "
+                                         "side, or a body beside an object as large): crop the file to one body");
   const Mesh& body = pieces.dropped_any() ? pieces.mesh : mesh;
   if (pieces.ground_triangles)
     r.warnings.push_back("a ground plane (" + std::to_string(pieces.ground_triangles) + " triangles, " +

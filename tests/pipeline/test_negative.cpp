@@ -2,6 +2,7 @@
 #include "fixtures.h"
 
 #include "core/error.h"
+#include "datasets_gen/synthetic_body.h"
 #include "pipeline/extract.h"
 
 #include <gtest/gtest.h>
@@ -50,6 +51,26 @@ TEST(NotHumanoid, Quadruped) {
 }
 
 TEST(NotHumanoid, EmptyMesh) { expect_not_humanoid(Mesh{}, "empty mesh"); }
+
+TEST(NotHumanoid, TwoBodiesSideBySide) {
+  // Two people scanned together, one a step behind the other (0.1 of the stature between
+  // them): read as one body, they gave joints between the two. The body alone extracts.
+  const SyntheticBody body = generate_body(random_body_params(3, RandomBodyOptions{.pose = Pose::A}), GenOptions{});
+  const Aabb box = bounds(body.mesh);
+  const Vec3 size = box.hi - box.lo;
+  const float stature = size.dot(body.up.vector().cwiseAbs()), depth = size.dot(body.forward.cwiseAbs());
+  Mesh pair = body.mesh;
+  const uint32_t n = pair.vertex_count();
+  for (uint32_t v = 0; v < n; ++v) pair.positions.push_back(body.mesh.positions[v] + (depth + 0.1f * stature) * body.forward);
+  for (const Tri& t : body.mesh.triangles) pair.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  try {
+    extract_skeleton(pair, test::tbb_engine());
+    ADD_FAILURE() << "two bodies: extraction succeeded";
+  } catch (const NotHumanoidError& e) {
+    EXPECT_EQ(e.stage(), "pieces") << e.what();
+  }
+  EXPECT_NO_THROW(extract_skeleton(body.mesh, test::tbb_engine()));
+}
 
 }  // namespace
 }  // namespace bodyskel

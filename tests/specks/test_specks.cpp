@@ -79,6 +79,38 @@ TEST(Specks, FlatSheetsAreNeverTheBodyWhateverTheirSize) {
   EXPECT_EQ(drop_specks(m, lax).dropped_pieces, 0u);
 }
 
+TEST(Specks, ASecondBodyApartIsCountedTouchingShellsAreNot) {
+  // A body (a box 1.8 m tall) and a half cylinder round it as tall, 0.35 m out at the
+  // nearest: their boxes overlap, their surfaces do not come within separate_gap (5.6 cm
+  // here) of each other: a second body. The same sheet 2 cm off the box's edges (a shell,
+  // a cape) touches it; so does a box set on top of it; a second box 0.2 m beside the
+  // first is a second body, a smaller one (a prop under separate_body_size) is not.
+  const auto body_and_sheet = [](float radius) {
+    Mesh m;
+    add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));  // edges 0.25 from the axis
+    add_grid(m, 16, [&](float u, float v) {
+      const float a = static_cast<float>(M_PI) * u;
+      return Vec3(0.2f + radius * std::cos(a), 0.15f - radius * std::sin(a), 1.8f * v);
+    });
+    return m;
+  };
+  EXPECT_EQ(drop_specks(body_and_sheet(0.6f)).separate_bodies, 1u);
+  EXPECT_EQ(drop_specks(body_and_sheet(0.27f)).separate_bodies, 0u);
+  Mesh two;
+  add_box(two, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_box(two, Vec3(0.6f, 0, 0), Vec3(1.0f, 0.3f, 1.7f));
+  EXPECT_EQ(drop_specks(two).separate_bodies, 1u);
+  Mesh stacked;
+  add_box(stacked, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.0f));
+  add_box(stacked, Vec3(0, 0, 1.0f), Vec3(0.4f, 0.3f, 1.8f));
+  EXPECT_EQ(drop_specks(stacked).separate_bodies, 0u);
+  Mesh prop;
+  add_box(prop, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_box(prop, Vec3(0.6f, 0, 0), Vec3(0.9f, 0.3f, 0.9f));  // diagonal 1.0 of 1.87
+  EXPECT_EQ(drop_specks(prop).separate_bodies, 0u);
+  EXPECT_EQ(drop_specks(prop).dropped_pieces, 0u);
+}
+
 TEST(Specks, PlatformBeneathTheGroundGoesWithIt) {
   // A body standing on a box 1.2 m across and 0.15 m deep: the box's top is the ground
   // plane (with the body's bottom face on it), the rest of the box lies wholly beneath.
