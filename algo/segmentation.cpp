@@ -164,6 +164,11 @@ struct VerticalReading {
   std::string problem;
   bool garment_possible = false;
   bool crotch_ok() const { return problem.empty(); }
+  // The crotch plane's height over the floor, a fraction of the stature (of `planes`
+  // planes over it); 1 where there is none.
+  float crotch_height(uint32_t planes) const {
+    return crotch_plane == kNone ? 1.0f : static_cast<float>(crotch_plane) / static_cast<float>(planes);
+  }
 };
 
 // The crotch plane for legs a and b that join at plane `join`. A hole at the crotch tears
@@ -595,7 +600,7 @@ VerticalReading read_vertical(const SweepRun& run, const SegmentationOptions& op
   r.crotch_plane = crotch_within_hole(run, a, b, r.thighs_pressed ? thighs.crotch : r.legs_join_plane,
                                       static_cast<uint32_t>(std::ceil(0.5f * opt.sections.max_hole * n)),
                                       r.thighs_pressed);
-  const float height = r.crotch_plane == kNone ? 1.0f : static_cast<float>(r.crotch_plane) / n;
+  const float height = r.crotch_height(n);
   if (height < opt.min_crotch || height > opt.max_crotch) {
     r.problem = "the legs merge at " + std::to_string(static_cast<int>(std::lround(100 * height))) +
                 " % of the stature, outside the plausible " +
@@ -683,10 +688,10 @@ float arm_inner_x(const SweepRun& run, uint32_t c) {
   return inner;
 }
 
-// The arm's underside on a lateral plane (canonical x), the lowest of it there and on
-// every plane between there and the shoulder boundary.
+// The arm's underside on a lateral plane `out` from the mirror plane on the arm's side,
+// the lowest of it there and on every plane between there and the shoulder boundary.
 struct UndersideSample {
-  float x = 0, z = 0;
+  float out = 0, z = 0;
 };
 
 struct LateralBoundary {
@@ -754,10 +759,10 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
       if (past_hand) arm_areas.push_back(area);
       continue;
     }
-    // The arm's regions on the planes before (in-plane axes (y, z) for x slices).
-    const auto canonical_x = [&](uint32_t i) { return side == kRight ? -run.spacing.value(i) : run.spacing.value(i); };
+    // The arm's regions on the planes before (in-plane axes (y, z) for x slices). The
+    // sweep runs inward, so a plane's value is minus its distance from the mirror plane.
     std::vector<float> lows;
-    LateralBoundary out{canonical_x(k), 0, {}};
+    LateralBoundary out{side == kRight ? -run.spacing.value(k) : run.spacing.value(k), 0, {}};
     for (uint32_t i = k - 1; i > comps[hand].birth_plane; --i) {
       float low = std::numeric_limits<float>::infinity();
       // e2 is +z or -z depending on the sweep's direction.
@@ -767,7 +772,7 @@ std::optional<LateralBoundary> lateral_boundary(const Mesh& mesh, const LevelSet
       if (lows.size() < kUndersidePlanes) {
         lows.push_back(low);
       } else {
-        out.outward.push_back({canonical_x(i), out.outward.empty() ? low : std::min(low, out.outward.back().z)});
+        out.outward.push_back({-run.spacing.value(i), out.outward.empty() ? low : std::min(low, out.outward.back().z)});
       }
     }
     if (lows.empty()) return std::nullopt;
@@ -862,8 +867,8 @@ std::optional<VerticalReading> read_touching_limbs(SweepRun& run, const Vertical
   const VerticalReading split = read_vertical(run, opt);
   const auto& comps = run.sweep.components;
   // Short legs, short arms (kMinHangingArmSpan).
-  const float legs = split.crotch_ok() ? static_cast<float>(split.crotch_plane) / run.spacing.count : 1.0f;
-  const uint32_t min_span = run.planes_over(kMinHangingArmSpan * std::min(1.0f, legs / opt.proportional_crotch));
+  const uint32_t min_span = run.planes_over(
+      kMinHangingArmSpan * std::min(1.0f, split.crotch_height(run.spacing.count) / opt.proportional_crotch));
   bool explains = plain.crotch_ok() && split.crotch_ok();
   bool more = false;
   for (int side : {kLeft, kRight}) {
@@ -1074,9 +1079,8 @@ Segmentation segment_body(const Mesh& mesh, const Csr& adjacency, float stature,
       if (seg.arm_method[side] == ArmMethod::Lateral) {
         const std::vector<UndersideSample>& under = outward_underside[side];
         // The last sample at or inside x (the samples run outward).
-        const auto past = std::partition_point(under.begin(), under.end(), [&](const UndersideSample& u) {
-          return (side == kRight ? u.x : -u.x) <= out;
-        });
+        const auto past =
+            std::partition_point(under.begin(), under.end(), [&](const UndersideSample& u) { return u.out <= out; });
         lowest = std::min(seg.armpit_z[side], past == under.begin() ? seg.armpit_z[side] : std::prev(past)->z) -
                  opt.armpit_margin * stature;
       }

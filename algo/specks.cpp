@@ -98,9 +98,7 @@ uint32_t separate_bodies(const Mesh& mesh, const Components& comps, const std::v
   };
   const float gap = opt.separate_gap * box[largest].diagonal();
   const auto grown = [&](size_t i) {
-    Aabb b = box[pieces[i]];
-    b.extend(b.lo - Vec3::Constant(gap)), b.extend(b.hi + Vec3::Constant(gap));
-    return b;
+    return Aabb{box[pieces[i]].lo - Vec3::Constant(gap), box[pieces[i]].hi + Vec3::Constant(gap)};
   };
   // Only the vertices within `gap` of the other piece's box can touch it.
   const auto reaches = [&](size_t from, size_t to) {
