@@ -87,27 +87,41 @@ class TbbLevelSets final : public LevelSetEngine {
 
 class OpenClEngine final : public LevelSetEngine {
  public:
-  LevelSets compute(const LevelSetQuery& query) const override { return impl_.compute(query); }
+  explicit OpenClEngine(uint32_t min_triangles) : min_triangles_(min_triangles) {}
+  LevelSets compute(const LevelSetQuery& query) const override {
+    return backend_for(query) == Backend::Tbb ? twin_.compute(query) : impl_.compute(query);
+  }
   Backend backend() const override { return Backend::OpenCL; }
-  std::string name() const override { return impl_.name(); }
+  Backend backend_for(const LevelSetQuery& q) const override {
+    // Counted before validation: a bad query throws the same from either backend.
+    const size_t cut = q.triangles.empty() ? (q.mesh ? q.mesh->triangle_count() : 0) : q.triangles.size();
+    return cut < min_triangles_ ? Backend::Tbb : Backend::OpenCL;
+  }
+  std::string name() const override {
+    if (min_triangles_ == 0) return impl_.name();
+    return impl_.name() + "; queries under " + std::to_string(min_triangles_) + " triangles on tbb";
+  }
 
  private:
   OpenClLevelSets impl_;
+  TbbLevelSets twin_;
+  uint32_t min_triangles_;
 };
 
 }  // namespace
 
 std::unique_ptr<LevelSetEngine> make_tbb_level_sets() { return std::make_unique<TbbLevelSets>(); }
 
-std::unique_ptr<LevelSetEngine> make_opencl_level_sets() {
-  return std::make_unique<OpenClEngine>();
+std::unique_ptr<LevelSetEngine> make_opencl_level_sets(uint32_t min_triangles) {
+  return std::make_unique<OpenClEngine>(min_triangles);
 }
 
 std::unique_ptr<LevelSetEngine> make_level_set_engine(
-    Backend preferred, const std::function<void(const std::string&)>& notice) {
+    Backend preferred, const std::function<void(const std::string&)>& notice,
+    const LevelSetEngineOptions& options) {
   if (preferred == Backend::OpenCL) {
     try {
-      return make_opencl_level_sets();
+      return make_opencl_level_sets(options.opencl_min_triangles);
     } catch (const BackendError& e) {
       if (notice) {
         const std::string why = e.what();

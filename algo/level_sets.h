@@ -30,6 +30,7 @@
 
 #include "core/level_sets.h"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -43,8 +44,13 @@ class LevelSetEngine {
   virtual ~LevelSetEngine();
   // Thread-safe: may be called from several threads at once on one engine.
   virtual LevelSets compute(const LevelSetQuery& q) const = 0;
+  // The backend of the engine: the one named on the command line.
   virtual Backend backend() const = 0;
-  // "tbb" or "opencl: <device> (<platform>)"
+  // The backend that computes q: backend(), except where an OpenCL engine sends small
+  // queries to its TBB twin (make_opencl_level_sets).
+  virtual Backend backend_for(const LevelSetQuery& /*q*/) const { return backend(); }
+  // "tbb", "opencl: <device> (<platform>)", or the latter with
+  // "; queries under N triangles on tbb"
   virtual std::string name() const = 0;
 };
 
@@ -52,13 +58,30 @@ std::unique_ptr<LevelSetEngine> make_tbb_level_sets();
 
 // Uses the process-wide OpenCL context (host/opencl_context.h: built once, shared).
 // Throws BackendError when there is no platform or device, or the build fails.
-std::unique_ptr<LevelSetEngine> make_opencl_level_sets();
+// A query that cuts fewer than min_triangles triangles (its subset, or the whole mesh)
+// runs on the TBB twin instead, whose result is the same to the tolerance above; 0 (the
+// default here, for the tests and the kernels' bench) sends every query to the kernels.
+std::unique_ptr<LevelSetEngine> make_opencl_level_sets(uint32_t min_triangles = 0);
 
-// The engine for `preferred`. For OpenCL, when the OpenCL engine cannot be created
-// (BackendError: no platform, no device, build failure), falls back to TBB and calls
-// notice (if given) with one line saying why.
+struct LevelSetEngineOptions {
+  // The OpenCL engine's min_triangles (make_opencl_level_sets). A kernel call has a fixed
+  // cost of launches and synchronisation (four kernels, two blocking maps), and when the
+  // five body parts' isoline queries run at once from TBB tasks, PoCL's threads compete
+  // with TBB's; the twin has neither. Default 150000: measured 2026-12-25 (2 cores,
+  // bench/bench_pipeline.cpp, medians of 5): on 100k-triangle bodies every query is
+  // smaller (the curve skeleton 10.0 -> 8.0 ms, end to end 56.6 -> 52.3 ms, as on TBB;
+  // batch of 20 bodies 17.9 / 19.5 -> 21.3 / 21.7 scans/s in two alternating runs each);
+  // at 1M triangles the slicing and the legs' and torso's isolines stay on the kernels
+  // (end to end 286 -> 299 ms, within the runs' spread), and at 5M every query does.
+  uint32_t opencl_min_triangles = 150000;
+};
+
+// The engine for `preferred`, as bodyskel runs it (options above). For OpenCL, when the
+// OpenCL engine cannot be created (BackendError: no platform, no device, build failure),
+// falls back to TBB and calls notice (if given) with one line saying why.
 std::unique_ptr<LevelSetEngine> make_level_set_engine(
-    Backend preferred, const std::function<void(const std::string&)>& notice = {});
+    Backend preferred, const std::function<void(const std::string&)>& notice = {},
+    const LevelSetEngineOptions& options = {});
 
 // Plain single-thread loop over levels and triangles, for tests; same validation and
 // same result as the engines.

@@ -1,9 +1,10 @@
 // The whole pipeline on generated bodies (datasets_gen) of 100k, 1M and 5M triangles:
 //  - BM_EndToEnd: binary PLY -> joints.json (load included), the targets' measure, with
-//    each stage's share as counters, and the peak memory it needed;
+//    each stage's share as counters, and the peak memory it needed; on OpenCL as bodyskel
+//    runs it, on OpenCL for every query (opencl_kernels) and on TBB;
 //  - BM_LoadOnly: the same file loaded only (the "3 x load" target's reference);
-//  - the stages one by one on the loaded body, with both level-set engines where the
-//    stage uses one: orientation, segmentation (slicing + loops), curve skeleton (SSSP +
+//  - the stages one by one on the loaded body, with the OpenCL kernels (every query) and
+//    their TBB twin where the stage uses a level-set engine: orientation, segmentation (slicing + loops), curve skeleton (SSSP +
 //    isolines), SSSP over the whole body (Dijkstra, delta-stepping), joints and
 //    embedding, outputs (rigged files with skin weights);
 //  - BM_BatchThroughput: scans per second of run_batch over 20 bodies of 100k triangles.
@@ -62,10 +63,21 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 uint32_t triangles_of(const benchmark::State& state) { return static_cast<uint32_t>(state.range(0)) * 1000; }
 
-const LevelSetEngine& engine(Backend b) {
+// The level-set engines: OpenCL as bodyskel runs it (queries under
+// LevelSetEngineOptions::opencl_min_triangles on the TBB twin), OpenCL for every query
+// (the kernels inside the pipeline, against their twin), TBB.
+enum class Engine { OpenCl, OpenClKernels, Tbb };
+
+const LevelSetEngine& engine(Engine which) {
   static const std::unique_ptr<LevelSetEngine> cl = make_level_set_engine(Backend::OpenCL);
+  static const std::unique_ptr<LevelSetEngine> kernels = make_opencl_level_sets();
   static const std::unique_ptr<LevelSetEngine> tbb = make_tbb_level_sets();
-  return b == Backend::OpenCL ? *cl : *tbb;
+  switch (which) {
+    case Engine::OpenCl: return *cl;
+    case Engine::OpenClKernels: return *kernels;
+    case Engine::Tbb: break;
+  }
+  return *tbb;
 }
 
 // Adds up the time spent in the level-set engine, to split a stage's time into its
@@ -80,6 +92,7 @@ class TimedEngine : public LevelSetEngine {
     return r;
   }
   Backend backend() const override { return inner_.backend(); }
+  Backend backend_for(const LevelSetQuery& q) const override { return inner_.backend_for(q); }
   std::string name() const override { return inner_.name(); }
   double seconds() const { return double(nanos_.load()) * 1e-9; }
 
@@ -110,7 +123,7 @@ const BodyCase* body_case(benchmark::State& state) {
     try {
       auto c = std::make_unique<BodyCase>();
       c->mesh = load_mesh(body_file(1, triangles));
-      const LevelSetEngine& e = engine(Backend::OpenCL);
+      const LevelSetEngine& e = engine(Engine::OpenCl);
       c->frame = find_body_frame(c->mesh, e);
       c->canonical = canonical_copy(c->mesh, c->frame);
       c->seg = segment_body(c->canonical, c->frame.stature, e);
@@ -155,7 +168,7 @@ OutputOptions joints_only() {
 
 // Binary PLY -> joints.json (and curve_skeleton.*, which write_outputs always writes),
 // load included, as `bodyskel extract --no-glb --no-dae --no-bvh --no-svg` does.
-void BM_EndToEnd(benchmark::State& state, Backend backend) {
+void BM_EndToEnd(benchmark::State& state, Engine backend) {
   const std::string path = body_file(1, triangles_of(state));
   const fs::path out = cache_dir() / "out_end_to_end";
   const LevelSetEngine& e = engine(backend);
@@ -185,8 +198,9 @@ void BM_EndToEnd(benchmark::State& state, Backend backend) {
   state.counters["x_load"] = sums["load"] > 0 ? wall / sums["load"] : 0;
   state.counters["triangles"] = double(load_mesh(path).triangle_count());
 }
-BENCHMARK_CAPTURE(BM_EndToEnd, opencl, Backend::OpenCL)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_EndToEnd, tbb, Backend::Tbb)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_EndToEnd, opencl, Engine::OpenCl)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_EndToEnd, opencl_kernels, Engine::OpenClKernels)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_EndToEnd, tbb, Engine::Tbb)->Apply(sizes);
 
 void BM_LoadOnly(benchmark::State& state) {
   const std::string path = body_file(1, triangles_of(state));
@@ -196,7 +210,7 @@ void BM_LoadOnly(benchmark::State& state) {
 BENCHMARK(BM_LoadOnly)->Apply(sizes);
 
 // Up axis, facing direction, canonical copy; level_sets_ms is the slicing it uses.
-void BM_Orientation(benchmark::State& state, Backend backend) {
+void BM_Orientation(benchmark::State& state, Engine backend) {
   const BodyCase* body = body_case(state);
   if (!body) return;
   const BodyCase& c = *body;
@@ -207,11 +221,11 @@ void BM_Orientation(benchmark::State& state, Backend backend) {
   }
   state.counters["level_sets_ms"] = benchmark::Counter(e.seconds() * 1e3, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK_CAPTURE(BM_Orientation, opencl, Backend::OpenCL)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Orientation, tbb, Backend::Tbb)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Orientation, opencl, Engine::OpenClKernels)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Orientation, tbb, Engine::Tbb)->Apply(sizes);
 
 // Slicing, loops, regions, sweep and labelling; level_sets_ms is the slicing part.
-void BM_Segmentation(benchmark::State& state, Backend backend) {
+void BM_Segmentation(benchmark::State& state, Engine backend) {
   const BodyCase* body = body_case(state);
   if (!body) return;
   const BodyCase& c = *body;
@@ -219,11 +233,11 @@ void BM_Segmentation(benchmark::State& state, Backend backend) {
   for (auto _ : state) benchmark::DoNotOptimize(segment_body(c.canonical, c.frame.stature, e).vertex_part.data());
   state.counters["level_sets_ms"] = benchmark::Counter(e.seconds() * 1e3, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK_CAPTURE(BM_Segmentation, opencl, Backend::OpenCL)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Segmentation, tbb, Backend::Tbb)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Segmentation, opencl, Engine::OpenClKernels)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Segmentation, tbb, Engine::Tbb)->Apply(sizes);
 
 // Per-part SSSP, isolines and their pieces; level_sets_ms is the isoline part.
-void BM_CurveSkeleton(benchmark::State& state, Backend backend) {
+void BM_CurveSkeleton(benchmark::State& state, Engine backend) {
   const BodyCase* body = body_case(state);
   if (!body) return;
   const BodyCase& c = *body;
@@ -231,8 +245,8 @@ void BM_CurveSkeleton(benchmark::State& state, Backend backend) {
   for (auto _ : state) benchmark::DoNotOptimize(extract_curve_skeleton(c.canonical, c.seg, e).parts.data());
   state.counters["level_sets_ms"] = benchmark::Counter(e.seconds() * 1e3, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK_CAPTURE(BM_CurveSkeleton, opencl, Backend::OpenCL)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_CurveSkeleton, tbb, Backend::Tbb)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_CurveSkeleton, opencl, Engine::OpenClKernels)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_CurveSkeleton, tbb, Engine::Tbb)->Apply(sizes);
 
 // Geodesic distance from the head top over the whole body's edge graph (the curve
 // skeleton runs it per part, on fifths of this).
@@ -298,7 +312,7 @@ void BM_BatchThroughput(benchmark::State& state) {
   opt.out_dir = (cache_dir() / "out_batch").string();
   if (state.range(0) == 0) opt.outputs = joints_only();
   BatchSummary s;
-  for (auto _ : state) s = run_batch(opt, engine(Backend::OpenCL));
+  for (auto _ : state) s = run_batch(opt, engine(Engine::OpenCl));
   state.counters["scans_per_s"] = benchmark::Counter(double(s.ok), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["failed"] = double(s.failed);
 }

@@ -137,7 +137,7 @@ void add_batch_command(CLI::App& app) {
                   "Estimated memory (MiB) of the files processed at once; larger files wait and run alone "
                   "(0 = half the physical memory)")
       ->capture_default_str();
-  cmd->add_option("--backend", args->backend, "Level-set backend")->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
+  cmd->add_option("--backend", args->backend, fmt::format("Level-set backend (opencl: queries under {} triangles on its TBB twin)", LevelSetEngineOptions{}.opencl_min_triangles))->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
   // --forward and --hip-height are per-model assists; `extract` has them.
   cmd->add_option("--up", args->up, "Up axis of every input (+y, -z, ...); default: detected per file");
   cmd->add_option("--planes", args->planes, "Horizontal slicing planes")->check(CLI::Range(20u, 2000u))->capture_default_str();

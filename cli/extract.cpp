@@ -114,7 +114,7 @@ void add_extract_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("extract", "Find the skeleton of one mesh (a generated sample body when no MESH is given)");
   cmd->add_option("mesh", args->input, "Input mesh: .obj .ply .stl .off .dae .gltf .glb");
   cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_option("--backend", args->backend, "Level-set backend")->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
+  cmd->add_option("--backend", args->backend, fmt::format("Level-set backend (opencl: queries under {} triangles on its TBB twin)", LevelSetEngineOptions{}.opencl_min_triangles))->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
   cmd->add_option("--up", args->up, "Up axis of the input (+y, -z, ...); default: detected");
   cmd->add_option("--forward", args->forward, "Facing direction of the input (+z, -x, ...); default: detected from the feet");
   cmd->add_option("--hip-height", args->hip_height,

@@ -38,7 +38,7 @@ if (($#)); then
   "$bench" "${common[@]}" --benchmark_out="$tmp/1.json" --benchmark_repetitions="$reps" \
     --benchmark_report_aggregates_only=true "$@"
 else
-  targets='BM_(EndToEnd/opencl|LoadOnly|LevelSets(Slices|Isolines)/(opencl|tbb))'
+  targets='BM_(EndToEnd/opencl/|LoadOnly|LevelSets(Slices|Isolines)/(opencl|tbb))'
   "$bench" "${common[@]}" --benchmark_out="$tmp/1.json" --benchmark_filter="$targets" \
     --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
   "$bench" "${common[@]}" --benchmark_out="$tmp/2.json" --benchmark_filter="-$targets"

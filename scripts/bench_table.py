@@ -139,7 +139,7 @@ def main(path):
     lines.append("")
 
     # Where the end-to-end time goes.
-    stage_rows = ["BM_EndToEnd/opencl", "BM_EndToEnd/tbb"]
+    stage_rows = ["BM_EndToEnd/opencl", "BM_EndToEnd/opencl_kernels", "BM_EndToEnd/tbb"]
     for row in stage_rows:
         if row not in sized:
             continue

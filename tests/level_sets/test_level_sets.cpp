@@ -556,6 +556,47 @@ TEST(LevelSetsFactory, PicksTheRequestedBackend) {
   }
 }
 
+// make_opencl_level_sets(min_triangles): a query cutting fewer triangles runs on the twin,
+// the rest on the kernels, each with its backend's result; 0 sends everything to the
+// kernels. bodyskel's engine (make_level_set_engine) routes at its option's count.
+TEST(LevelSetsFactory, OpenClSendsQueriesUnderItsMinimumToTheTwin) {
+  std::string why;
+  if (!opencl_engine(&why)) GTEST_SKIP() << "no OpenCL: " << why;
+  const Mesh m = uv_sphere(60, 120);
+  const uint32_t n = m.triangle_count();
+  std::vector<float> field(m.vertex_count());
+  for (size_t v = 0; v < field.size(); ++v) field[v] = m.positions[v].x() + 0.5f * m.positions[v].z();
+  std::vector<uint32_t> quarter;
+  for (uint32_t t = 0; t < n; t += 4) quarter.push_back(t);
+  const LevelSpacing s = spacing_over(m, Vec3::UnitZ(), 40);
+  const LevelSetQuery whole = LevelSetQuery::slices(m, Vec3::UnitZ(), s);
+  const LevelSetQuery part = LevelSetQuery::isolines(m, field, {-1.0f, 0.05f, 40}, quarter);
+
+  const auto routed = make_opencl_level_sets(n / 2);
+  EXPECT_EQ(routed->backend(), Backend::OpenCL);
+  EXPECT_EQ(routed->backend_for(whole), Backend::OpenCL);
+  EXPECT_EQ(routed->backend_for(part), Backend::Tbb);
+  EXPECT_NE(routed->name().find("; queries under " + std::to_string(n / 2) + " triangles on tbb"), std::string::npos)
+      << routed->name();
+  const float tol = 1e-5f * bounds(m).diagonal();
+  const auto tbb = make_tbb_level_sets();
+  // The twin's result to the bit; the kernels' to the backends' tolerance.
+  const LevelSets want_part = tbb->compute(part), got_part = routed->compute(part);
+  EXPECT_EQ(expect_same(want_part, got_part, 0.0f), 2 * want_part.segments.size());
+  expect_same(tbb->compute(whole), routed->compute(whole), tol);
+
+  const auto kernels = make_opencl_level_sets();
+  EXPECT_EQ(kernels->backend_for(part), Backend::OpenCL);
+  EXPECT_EQ(kernels->name().find("queries under"), std::string::npos);
+
+  const auto bodyskel_engine = make_level_set_engine(Backend::OpenCL);
+  const uint32_t below = LevelSetEngineOptions{}.opencl_min_triangles;
+  ASSERT_GT(below, n);  // the sphere is a small query for it
+  EXPECT_EQ(bodyskel_engine->backend_for(whole), Backend::Tbb);
+  EXPECT_EQ(make_level_set_engine(Backend::OpenCL, {}, LevelSetEngineOptions{0})->backend_for(whole),
+            Backend::OpenCL);
+}
+
 TEST(OpenClContext, UnknownDeviceNameThrowsWithTheChoices) {
   std::string why;
   if (!opencl_engine(&why)) GTEST_SKIP() << "no OpenCL: " << why;
