@@ -103,16 +103,46 @@ struct Radii {
   std::array<float, kPartCount> least{}, most{};
 };
 
-// Each limb's surface in the window: a third of each of its triangles' area (all three
-// corners on the limb) at each corner's distance from the bone, by sector, all limbs in
-// one parallel pass. A limb without surface there (or with a degenerate bone) has no
-// median and is not measured: its labels stay.
+// Per limb, the least t along its upper bone of its labelled vertices (1 where it has
+// none), in one parallel pass.
+std::array<float, kPartCount> surface_starts(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& labels) {
+  using Starts = std::array<float, kPartCount>;
+  Starts none;
+  none.fill(1.0f);
+  tbb::enumerable_thread_specific<Starts> local(none);
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, mesh.vertex_count()), [&](const tbb::blocked_range<uint32_t>& r) {
+    Starts& mine = local.local();
+    for (uint32_t v = r.begin(); v != r.end(); ++v) {
+      const uint8_t q = labels[v];
+      if (q == static_cast<uint8_t>(Part::Torso) || q >= kPartCount) continue;
+      const Bone& bone = limbs.upper[q].bone;
+      mine[q] = std::min(mine[q], nearest_on_segment(mesh.positions[v], bone.a, bone.b).t);
+    }
+  });
+  Starts out = none;
+  for (const Starts& s : local)
+    for (int q = 0; q < kPartCount; ++q) out[q] = std::min(out[q], s[q]);
+  return out;
+}
+
+// Each limb's surface in the window, whose end moves down the bone where less than half
+// of the window's length lies past the start of the limb's labelled surface
+// (surface_starts): an arm hanging against the flank parts from the trunk low, and its
+// planar cut at the armpit can lie 0.45 of the bone under the shoulder, past the whole
+// default window. A third of each of its triangles' area (all three corners on the limb)
+// at each corner's distance from the bone, by sector, all limbs in one parallel pass. A
+// limb without surface there (or with a degenerate bone) has no median and is not
+// measured: its labels stay.
 Radii measure(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& labels, const Window& window) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   const uint32_t sectors = limbs.sectors;
-  std::array<float, kPartCount> bin_width{};
-  for (int q = 1; q < kPartCount; ++q)
+  std::array<float, kPartCount> bin_width{}, from{}, to{};
+  const std::array<float, kPartCount> starts = surface_starts(mesh, limbs, labels);
+  for (int q = 1; q < kPartCount; ++q) {
     bin_width[q] = (limbs.upper[q].bone.b - limbs.upper[q].bone.a).norm() / static_cast<float>(kBins);
+    from[q] = window.from;
+    to[q] = std::max(window.to, std::max(window.from, starts[q]) + 0.5f * (window.to - window.from));
+  }
   // Histograms [part][sector], flattened.
   using Histograms = std::vector<Histogram>;
   tbb::enumerable_thread_specific<Histograms> local([&] { return Histograms(kPartCount * sectors, Histogram{}); });
@@ -127,7 +157,7 @@ Radii measure(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& 
       for (uint32_t v : f) {
         const Vec3& p = mesh.positions[v];
         const SegmentPoint s = nearest_on_segment(p, frame.bone.a, frame.bone.b);
-        if (s.t >= window.from && s.t <= window.to)
+        if (s.t >= from[q] && s.t <= to[q])
           mine[q * sectors + frame.sector(p, s)][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
       }
     }

@@ -125,6 +125,20 @@ TEST(LimbFlesh, RadiusIsMeasuredPerSectorAroundTheBone) {
   EXPECT_EQ(b.labels[above], kTorso);
 }
 
+TEST(LimbFlesh, ArmCutBelowTheWholeWindowIsStillMeasured) {
+  // The tube cut to the torso up to 0.45 of the bone, past the radius window (0.1-0.4), as
+  // the armpit cut of an arm hanging against the flank lies under its shoulder joint. The
+  // window's end moves down to 0.45 + 0.15: the arm is measured (0.1) and takes its root
+  // back, and a torso probe 0.12 from the bone.
+  Arm a = tube_arm();
+  for (uint32_t v = 0; v < 39 * 16; ++v)
+    if (a.mesh.positions[v].x() < 0.45f) a.labels[v] = kTorso;
+  const uint32_t probe = a.add(Vec3(0.2f, 0, 0.12f), kTorso);
+  follow_limb_flesh(a.mesh, a.joints, a.skeleton, a.labels);
+  EXPECT_EQ(a.labels[probe], kArm);
+  for (uint32_t v = 0; v < 39 * 16; ++v) EXPECT_EQ(a.labels[v], kArm) << v;
+}
+
 TEST(LimbFlesh, SecondPassMeasuresTheRootTheCutLeftToTheTorso) {
   // The tube's first 0.3 of the bone thickened to 0.125 and cut to the torso, as a plane
   // at the crotch cuts the top of a thigh. The first pass measures the arm's 0.1 below
