@@ -1,6 +1,7 @@
 #include "algo/joints.h"
 
 #include "algo/inside_test.h"
+#include "algo/mesh_bvh.h"
 #include "core/error.h"
 #include "core/line_fit.h"
 #include "core/segment.h"
@@ -146,7 +147,23 @@ struct LimbJoints {
   Vec3 root, middle, narrow, end;  // shoulder/hip, elbow/knee, wrist/ankle, hand/foot
 };
 
-LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float stature, const JointOptions& opt) {
+// The height of the shoulder joint over an arm cut at the armpit: shoulder_below_top
+// under the first surface straight above `at` (the joint placed by the cut rule, whose
+// height this replaces), when that lies in the window over the cut (JointOptions); else
+// the cut rule's height.
+float shoulder_height(const TriangleBvh* bvh, const Vec3& at, float cut, float stature, const JointOptions& opt) {
+  const float by_cut = at.z();
+  if (!bvh) return by_cut;
+  const float reach = opt.shoulder_above_armpit_max + opt.shoulder_below_top;
+  const std::optional<TriangleBvh::Hit> top =
+      bvh->first_hit(Vec3(at.x(), at.y(), cut), Vec3::UnitZ(), reach * stature);
+  if (!top) return by_cut;
+  const float above_cut = top->t - opt.shoulder_below_top * stature;
+  return above_cut >= opt.shoulder_above_armpit_min * stature ? cut + above_cut : by_cut;
+}
+
+LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float stature, const JointOptions& opt,
+                      const TriangleBvh* bvh) {
   LimbJoints j;
   // Hand ~0.108 H long: the wrist lies 0.04-0.18 H from the finger tips.
   const size_t w = narrowest(arm, 0.04f * stature, 0.18f * stature);
@@ -154,16 +171,20 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
   if (seg.arm_method[side] == ArmMethod::Vertical) {
     // The cut at the armpit leaves the humeral head above it: about 0.04 H higher
     // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H). Across,
-    // on the arm's axis where it hangs near vertical (JointOptions::shoulder_axis_window).
-    const float cut = seg.armpit_z[side], z = cut + opt.shoulder_above_armpit * stature;
+    // on the arm's axis where it runs near vertical below the cut
+    // (JointOptions::shoulder_axis_window), else above the chain's root; under the
+    // shoulder's top where the arm hangs along the flank (shoulder_height).
+    const float cut = seg.armpit_z[side], by_cut = cut + opt.shoulder_above_armpit * stature;
     const NodeWindow below_cut{cut - opt.shoulder_axis_window * stature, cut - 0.01f * stature, 2, true};
     const std::optional<ChainFit> axis = fit_chain(arm, below_cut);
-    if (axis && axis->nodes >= kMinShoulderAxisNodes && std::abs(axis->line.dir.z()) >= opt.shoulder_axis_min_vertical) {
-      j.root = axis->line.at_height(z);
-    } else {
-      const Vec3 root = arm.node(arm.size() - 1);
-      j.root = Vec3(root.x(), root.y(), z);
-    }
+    const bool on_axis =
+        axis && axis->nodes >= kMinShoulderAxisNodes && std::abs(axis->line.dir.z()) >= opt.shoulder_axis_min_vertical;
+    const Vec3 root = arm.node(arm.size() - 1);
+    const Vec3 first = on_axis ? axis->line.at_height(by_cut) : Vec3(root.x(), root.y(), by_cut);
+    const float z = seg.arm_degrees[side] <= opt.shoulder_top_max_degrees
+                        ? shoulder_height(bvh, first, cut, stature, opt)
+                        : by_cut;
+    j.root = on_axis ? axis->line.at_height(z) : Vec3(first.x(), first.y(), z);
   } else {
     // T-pose and raised arms: on the arm's axis (fitted along its outer part, where the
     // isolines are whole rings: 0.04-0.2 of stature along the arm, whose extent across
@@ -323,7 +344,8 @@ int refine_embedding(JointPositions& J, const CurveSkeleton& sk, const InsideTes
 }  // namespace
 
 JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& seg, const CurveSkeleton& sk,
-                         const InsideTest* inside, const JointOptions& opt) {
+                         const JointSurface& surface, const JointOptions& opt) {
+  const InsideTest* inside = surface.inside;
   JointResult out;
   JointPositions& J = out.joints;
   const Chain torso(sk[Part::Torso]);
@@ -331,7 +353,7 @@ JointResult place_joints(const Mesh& mesh, float stature, const Segmentation& se
   const Chain legs[2] = {Chain(sk[Part::LeftLeg]), Chain(sk[Part::RightLeg])};
 
   for (int side : {kLeft, kRight}) {
-    const LimbJoints arm = arm_joints(arms[side], seg, side, stature, opt);
+    const LimbJoints arm = arm_joints(arms[side], seg, side, stature, opt, surface.bvh);
     const LimbJoints leg = leg_joints(legs[side], seg, seg.sole_z[side], stature, opt);
     const bool left = side == kLeft;
     J[left ? Joint::LeftShoulder : Joint::RightShoulder] = arm.root;

@@ -4,11 +4,12 @@
 //  - end joints: head_top = the torso's end point; hand halfway from the finger tips to
 //    the wrist; foot at foot_fraction of the toe -> ankle chain;
 //  - from the segmentation (3.3.1 (2)): the cuts cannot see the joints themselves, so the
-//    shoulder sits shoulder_above_armpit above the armpit cut, on the hanging arm's
-//    fitted axis when that runs near vertical, else above the arm chain's root (a
-//    T-pose or raised arm: on the fitted arm axis at the shoulder boundary), the hip hip_above_crotch
-//    above the fitted thigh axis at the crotch, the pelvis a little above the hips'
-//    middle, the chest on the torso chain at the armpits' height (3.3.1 (1));
+//    shoulder sits shoulder_below_top under the top of the shoulder (or
+//    shoulder_above_armpit above the armpit cut), on the hanging arm's fitted axis when
+//    that runs near vertical, else above the arm chain's root (a T-pose or raised arm: on
+//    the fitted arm axis at the shoulder boundary), the hip hip_above_crotch above the
+//    fitted thigh axis at the crotch, the pelvis a little above the hips' middle, the
+//    chest on the torso chain at the armpits' height (3.3.1 (1));
 //  - from the cross-section profile (3.3.1 (3)): the wrist at the geodesic isoline past
 //    the fingers that is narrowest relative to the palm before it, the neck
 //    neck_below_thinnest under the thinnest horizontal torso section above the armpits;
@@ -34,6 +35,7 @@
 namespace bodyskel {
 
 class InsideTest;
+class TriangleBvh;
 
 struct JointOptions {
   // Elbow along shoulder -> wrist and knee along hip -> ankle (eq. 6). Winter's segment
@@ -54,6 +56,25 @@ struct JointOptions {
   // Heights the cuts cannot see, as fractions of stature (anatomical proportions; see
   // Winter's table: shoulder 0.818 H, hip joint 0.530 H, ankle 0.039 H):
   float shoulder_above_armpit = 0.04f;  // shoulder joint above the armpit cut
+  // Arms hanging along the flank (slant, Segmentation::arm_degrees, at most
+  // shoulder_top_max_degrees from vertical): where a surface is given, the shoulder sits
+  // shoulder_below_top under the top of the shoulder instead, the first surface straight
+  // above the joint the cut rule places. The cut is a poor reference there: the arm parts
+  // from the trunk below the axilla, lower the closer it hangs. The top is the skin over
+  // the acromion; the humeral head's centre lies about 5 cm (0.03 of 1.75 m) under it.
+  // Measured 2026-12-25 on 40 generated arms-down bodies: the generator's shoulder
+  // 4.98 +- 0.64 % of stature above the cut, 3.05 +- 0.22 % under the top; the real models
+  // 2.1-4.0 % under the top (ninja, arms down: 6.9 % above its cut, 3.1 % under its top).
+  // The top is used when the joint it gives lies shoulder_above_armpit_min .. _max above
+  // the cut (a hole or a gap there lets the ray out to the next surface up, or to none).
+  float shoulder_below_top = 0.03f;
+  float shoulder_above_armpit_min = 0.01f;
+  float shoulder_above_armpit_max = 0.09f;
+  // Arms held out further part from the trunk at the axilla, where the cut rule is as
+  // good, and their joint's position across is rougher (a medial one finds the slope to
+  // the neck). Default 35: generated arms-down bodies hang 18-28 degrees, ninja 5, the
+  // MakeHuman A-poses 43-46.
+  float shoulder_top_max_degrees = 35.0f;
   // Hanging arms: the shoulder's horizontal position from the line through the arm's
   // isolines from shoulder_axis_window below the armpit cut up to 0.01 below it (fractions
   // of stature), as far as they are round closed rings, followed up to the shoulder, when
@@ -99,8 +120,14 @@ struct JointResult {
   int bones_outside = 0;   // bones still leaving the body after refinement
 };
 
-// `inside` may be null: the refinement is then skipped.
+// What place_joints may ask of the surface (built on the same canonical mesh); either may
+// be null.
+struct JointSurface {
+  const TriangleBvh* bvh = nullptr;    // the shoulder's top; null: the armpit cut rule alone
+  const InsideTest* inside = nullptr;  // the embedding refinement; null: skipped
+};
+
 JointResult place_joints(const Mesh& canonical, float stature, const Segmentation& seg, const CurveSkeleton& sk,
-                         const InsideTest* inside, const JointOptions& options = {});
+                         const JointSurface& surface, const JointOptions& options = {});
 
 }  // namespace bodyskel

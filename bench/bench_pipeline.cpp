@@ -279,7 +279,7 @@ void BM_JointsAndEmbedding(benchmark::State& state) {
   for (auto _ : state) {
     const TriangleBvh bvh(c.canonical);
     const InsideTest inside(c.canonical, bvh);
-    benchmark::DoNotOptimize(place_joints(c.canonical, c.frame.stature, c.seg, c.skeleton, &inside).joints.position.data());
+    benchmark::DoNotOptimize(place_joints(c.canonical, c.frame.stature, c.seg, c.skeleton, {&bvh, &inside}).joints.position.data());
   }
 }
 BENCHMARK(BM_JointsAndEmbedding)->Apply(sizes);

@@ -154,14 +154,11 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   r.skeleton = extract_curve_skeleton(canonical, adjacency, r.segmentation, engine, opt.skeleton);
   clock.lap("curve_skeleton");
 
-  std::optional<TriangleBvh> bvh;
+  const TriangleBvh bvh(canonical);
   std::optional<InsideTest> inside;
-  if (opt.refine) {
-    bvh.emplace(canonical);
-    inside.emplace(canonical, *bvh);
-  }
+  if (opt.refine) inside.emplace(canonical, bvh);
   JointResult joints = place_joints(canonical, r.frame.stature, r.segmentation, r.skeleton,
-                                    inside ? &*inside : nullptr, joint_opt);
+                                    {&bvh, inside ? &*inside : nullptr}, joint_opt);
   r.canonical_joints = joints.joints;
   for (int j = 0; j < kJointCount; ++j) r.joints.position[j] = r.frame.to_input(joints.joints.position[j]);
   r.bones_outside = joints.bones_outside;

@@ -776,6 +776,41 @@ double label_agreement(const SyntheticBody& body, const ExtractResult& r) {
   return static_cast<double>(agree) / static_cast<double>(counted);
 }
 
+// Bodies of seeds 300-309 in each of `poses`, for the arm joints' placement.
+template <typename Check>
+void for_each_arms_body(std::initializer_list<Pose> poses, Check check) {
+  for (Pose pose : poses) {
+    RandomBodyOptions options;
+    options.pose = pose;
+    for (uint64_t seed = 300; seed < 310; ++seed) {
+      GenOptions gen;
+      gen.target_triangles = 30000;
+      const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
+      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + " seed " + std::to_string(seed));
+      check(body, r);
+    }
+  }
+}
+
+TEST(Synthetic, HangingArmsShoulderSitsUnderTheTopOfTheShoulder) {
+  // The armpit cut of an arm hanging against the flank lies under the axilla; 0.04 of the
+  // stature over it put these shoulders 1.0 % of stature low on average, up to 2.5 %. Under
+  // the shoulder's top (JointOptions::shoulder_below_top) they lie within 0.46 % of the
+  // generator's height, 0.24 % on average (measured 2026-12-25).
+  double off = 0;
+  int shoulders = 0;
+  for_each_arms_body({Pose::Down}, [&](const SyntheticBody& body, const ExtractResult& r) {
+    for (Joint j : {Joint::LeftShoulder, Joint::RightShoulder}) {
+      const float dz = r.frame.to_canonical(r.joints[j]).z() - r.frame.to_canonical(body.joints[j]).z();
+      EXPECT_LT(std::abs(dz), 0.008f * r.frame.stature) << joint_name(j);
+      off += std::abs(dz) / r.frame.stature;
+      ++shoulders;
+    }
+  });
+  EXPECT_LT(off / shoulders, 0.004);
+}
+
 TEST(Synthetic, LabelsAgreeWithTheGenerator) {
   for_each_pose_body([](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
     const double fraction = label_agreement(body, r);
