@@ -167,7 +167,8 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
   LimbJoints j;
   // Hand ~0.108 H long: the wrist lies 0.04-0.18 H from the finger tips.
   const size_t w = narrowest(arm, 0.04f * stature, 0.18f * stature);
-  j.narrow = arm.node(w);
+  const float wrist_arc = std::max(0.0f, arm.arc[w] - opt.wrist_past_narrowest * stature);
+  j.narrow = arm.at(wrist_arc);
   if (seg.arm_method[side] == ArmMethod::Vertical) {
     // The cut at the armpit leaves the humeral head above it: about 0.04 H higher
     // (MakeHuman, Mixamo and Winter's shoulder height 0.818 H vs axilla ~0.78 H). Across,
@@ -196,10 +197,11 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
     const float a = bx + out * 0.04f * across * stature, b = bx + out * 0.2f * across * stature;
     j.root = chain_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
   }
-  // Elbow at elbow_fraction of shoulder -> wrist, along the chain where it exists.
-  const Vec3 straight = j.root + opt.elbow_fraction * (j.narrow - j.root);
+  // Elbow at elbow_fraction of shoulder -> narrowest isoline, along the chain where it
+  // exists.
+  const Vec3 straight = j.root + opt.elbow_fraction * (arm.node(w) - j.root);
   j.middle = arm.at(arm.arc_of(straight));
-  j.end = arm.at(0.5f * arm.arc[w]);
+  j.end = arm.at(0.5f * wrist_arc);
   return j;
 }
 

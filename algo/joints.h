@@ -10,11 +10,11 @@
 //    the fitted arm axis at the shoulder boundary), the hip hip_above_crotch above the
 //    fitted thigh axis at the crotch, the pelvis a little above the hips' middle, the
 //    chest on the torso chain at the armpits' height (3.3.1 (1));
-//  - from the cross-section profile (3.3.1 (3)): the wrist at the geodesic isoline past
-//    the fingers that is narrowest relative to the palm before it, the neck
-//    neck_below_thinnest under the thinnest horizontal torso section above the armpits;
-//    the ankle on the fitted shank axis at ankle_height (the thinnest shank section lies
-//    well above the ankle joint);
+//  - from the cross-section profile (3.3.1 (3)): the wrist wrist_past_narrowest beyond the
+//    geodesic isoline past the fingers that is narrowest relative to the palm before it,
+//    the neck neck_below_thinnest under the thinnest horizontal torso section above the
+//    armpits; the ankle on the fitted shank axis at ankle_height (the thinnest shank
+//    section lies well above the ankle joint);
 //  - elbow and knee from proportions (eq. 6, published segment ratios), taken on the
 //    chain, which follows a bent limb (3.3.1 (4));
 //  - refinement (3.3.2): a joint outside the body moves to its chain's nearest point
@@ -40,9 +40,22 @@ class TriangleBvh;
 struct JointOptions {
   // Elbow along shoulder -> wrist and knee along hip -> ankle (eq. 6). Winter's segment
   // lengths (upper arm 0.186 H, forearm 0.146 H; thigh 0.245 H, shank 0.246 H) give
-  // 0.56 and 0.50.
+  // 0.56 and 0.50. The elbow's is taken to the wrist's narrowest isoline, not to the wrist
+  // joint past it (below): there the rigs' elbows lie at 0.48-0.57 of the way (the seven
+  // real models) and the generator's at 0.57-0.58.
   float elbow_fraction = 0.56f;
   float knee_fraction = 0.50f;
+  // The wrist joint this far (fraction of stature) past the forearm's narrowest isoline
+  // towards the hand: the forearm narrows to just above the wrist joint. Measured
+  // 2026-12-25: the narrowest isoline lay 0.8-2.4 % of stature short of the rigs' wrists
+  // along the forearm on six of the seven real models (q_adventurer 0.1 %) and 1.7 % short
+  // on 40 generated arms-down bodies. 0.01 took the real wrists from 0.37-2.27 % to
+  // 0.25-1.35 % of the bounding box off (q_adventurer 0.37 -> 0.81), mean core error 1.32
+  // -> 1.24 % (0.005: 1.28, 0.015: 1.24; with the elbow taken to the wrist joint instead
+  // of the isoline: 1.31), and the means of ten generated sets of 40 (arms down, A- and
+  // T-poses, mixed, cartoons, artefacts) by 0.05-0.12 %; an eleventh, hands on thighs,
+  // +0.01 %.
+  float wrist_past_narrowest = 0.01f;
   // Head joint between neck and head top (MakeHuman and Mixamo rigs put the skull base
   // at about 0.35-0.4 of the way).
   float head_fraction = 0.38f;

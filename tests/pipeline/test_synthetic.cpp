@@ -811,6 +811,22 @@ TEST(Synthetic, HangingArmsShoulderSitsUnderTheTopOfTheShoulder) {
   EXPECT_LT(off / shoulders, 0.004);
 }
 
+TEST(Synthetic, WristLiesPastTheForearmsNarrowestIsoline) {
+  // The forearm's narrowest isoline lies short of the wrist joint. With the wrist placed
+  // 0.01 of stature past it (JointOptions::wrist_past_narrowest), these arms-down and
+  // A-pose wrists lie 0.89 % of stature from the generator's on average, 4.5 % at most
+  // (measured 2026-12-25; at the isoline itself: 1.8 % on average).
+  double sum = 0;
+  int wrists = 0;
+  for_each_arms_body({Pose::Down, Pose::A}, [&](const SyntheticBody& body, const ExtractResult& r) {
+    for (Joint j : {Joint::LeftWrist, Joint::RightWrist}) {
+      sum += (r.joints[j] - body.joints[j]).norm() / r.frame.stature;
+      ++wrists;
+    }
+  });
+  EXPECT_LT(sum / wrists, 0.013);
+}
+
 TEST(Synthetic, LabelsAgreeWithTheGenerator) {
   for_each_pose_body([](Pose pose, uint64_t seed, const SyntheticBody& body, const ExtractResult& r) {
     const double fraction = label_agreement(body, r);
@@ -1334,9 +1350,14 @@ TEST(Synthetic, ArmHeldBelowHorizontalKeepsItsHandBeyondTheShoulderBoundary) {
     SCOPED_TRACE(body_name(archive, index));
     const auto [body, r] = extract_welded(archive, index);
     EXPECT_TRUE(r.segmentation.arm_method[0] == ArmMethod::Lateral || r.segmentation.arm_method[1] == ArmMethod::Lateral);
-    // Measured 2026-12-25: wrists and hands 0.1-3.3 %, chests 2.4-3.9 % of the stature.
-    for (Joint j : {Joint::LeftWrist, Joint::LeftHand, Joint::RightWrist, Joint::RightHand})
+    // Measured 2026-12-25: wrists and hands 0.1-3.3 %, chests 2.4-3.9 % of the stature;
+    // with the wrist past the forearm's narrowest isoline (JointOptions::
+    // wrist_past_narrowest), hands 0.3-2.9 %, wrists 0.2-0.9 % but on body 25, a cartoon
+    // whose narrowest isoline lay past its wrist already (3.7 and 4.3 %).
+    for (Joint j : {Joint::LeftHand, Joint::RightHand})
       EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.04f * r.frame.stature) << joint_name(j);
+    for (Joint j : {Joint::LeftWrist, Joint::RightWrist})
+      EXPECT_LT((r.joints[j] - body.joints[j]).norm(), 0.05f * r.frame.stature) << joint_name(j);
     EXPECT_LT((r.joints[Joint::Chest] - body.joints[Joint::Chest]).norm(), 0.05f * r.frame.stature);
   }
 }
