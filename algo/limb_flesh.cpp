@@ -136,11 +136,10 @@ std::array<float, kPartCount> surface_starts(const Mesh& mesh, const Limbs& limb
 Radii measure(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& labels, const Window& window) {
   constexpr uint8_t torso = static_cast<uint8_t>(Part::Torso);
   const uint32_t sectors = limbs.sectors;
-  std::array<float, kPartCount> bin_width{}, from{}, to{};
+  std::array<float, kPartCount> bin_width{}, to{};
   const std::array<float, kPartCount> starts = surface_starts(mesh, limbs, labels);
   for (int q = 1; q < kPartCount; ++q) {
     bin_width[q] = (limbs.upper[q].bone.b - limbs.upper[q].bone.a).norm() / static_cast<float>(kBins);
-    from[q] = window.from;
     to[q] = std::max(window.to, std::max(window.from, starts[q]) + 0.5f * (window.to - window.from));
   }
   // Histograms [part][sector], flattened.
@@ -157,7 +156,7 @@ Radii measure(const Mesh& mesh, const Limbs& limbs, const std::vector<uint8_t>& 
       for (uint32_t v : f) {
         const Vec3& p = mesh.positions[v];
         const SegmentPoint s = nearest_on_segment(p, frame.bone.a, frame.bone.b);
-        if (s.t >= from[q] && s.t <= to[q])
+        if (s.t >= window.from && s.t <= to[q])
           mine[q * sectors + frame.sector(p, s)][std::min(kBins - 1, static_cast<size_t>(s.distance / bin_width[q]))] += third;
       }
     }

@@ -37,7 +37,9 @@ struct LimbFleshOptions {
   // weighted by area (a third of each of the limb's triangles at each corner), so a densely
   // meshed patch does not pull it.
   // Default 1.3 over 0.1-0.4: the upper third of a thigh or upper arm is its thickest, and
-  // the flesh there bulges past the median (deltoid, gluteus).
+  // the flesh there bulges past the median (deltoid, gluteus). Where less than half of the
+  // window lies past the start of the limb's labelled surface along the bone (a hanging
+  // arm's armpit cut can lie 0.45 down it), the window's end moves down to keep that half.
   float tolerance = 1.3f;
   float radius_from = 0.1f;
   float radius_to = 0.4f;
