@@ -4,9 +4,10 @@
 //    runs it, on OpenCL for every query (opencl_kernels) and on TBB;
 //  - BM_LoadOnly: the same file loaded only (the "3 x load" target's reference);
 //  - the stages one by one on the loaded body, with the OpenCL kernels (every query) and
-//    their TBB twin where the stage uses a level-set engine: orientation, segmentation (slicing + loops), curve skeleton (SSSP +
-//    isolines), SSSP over the whole body (Dijkstra, delta-stepping), joints and
-//    embedding, outputs (rigged files with skin weights);
+//    their TBB twin where the stage uses a level-set engine: orientation, segmentation
+//    (slicing + loops), curve skeleton (SSSP + isolines), SSSP over the whole body
+//    (Dijkstra, delta-stepping), joints and embedding, outputs (rigged files with skin
+//    weights);
 //  - BM_BatchThroughput: scans per second of run_batch over 20 bodies of 100k triangles.
 // The level-set kernels themselves on large spheres are in bench_level_sets.cpp, SSSP on a
 // 1M grid in bench_sssp.cpp, the readers in bench_io.cpp.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
@@ -746,14 +748,15 @@ TEST(Synthetic, EveryArtefactOnEveryBody) {
   }
 }
 
-// Two bodies of 30k triangles in each pose, extracted with the TBB engine; clean unless
-// `artefacts` are given.
+// Clean bodies of 30k triangles (unless `artefacts` are given) of each seed in each pose,
+// extracted with the TBB engine.
 template <typename Check>
-void for_each_pose_body(Check check, const Artefacts& artefacts = {}) {
-  for (Pose pose : {Pose::T, Pose::A, Pose::Down}) {
+void for_each_body(std::initializer_list<Pose> poses, std::span<const uint64_t> seeds, const Artefacts& artefacts,
+                   Check check) {
+  for (Pose pose : poses) {
     RandomBodyOptions options;
     options.pose = pose;
-    for (uint64_t seed : {3u, 11u}) {
+    for (uint64_t seed : seeds) {
       GenOptions gen;
       gen.target_triangles = 30000;
       gen.artefacts = artefacts;
@@ -763,6 +766,13 @@ void for_each_pose_body(Check check, const Artefacts& artefacts = {}) {
       check(pose, seed, body, r);
     }
   }
+}
+
+// Two bodies in each pose (T, A, arms down).
+template <typename Check>
+void for_each_pose_body(Check check, const Artefacts& artefacts = {}) {
+  constexpr std::array<uint64_t, 2> kSeeds{3, 11};
+  for_each_body({Pose::T, Pose::A, Pose::Down}, kSeeds, artefacts, check);
 }
 
 // Fraction of the generator's labelled vertices that the pipeline labels alike.
@@ -776,21 +786,13 @@ double label_agreement(const SyntheticBody& body, const ExtractResult& r) {
   return static_cast<double>(agree) / static_cast<double>(counted);
 }
 
-// Bodies of seeds 300-309 in each of `poses`, for the arm joints' placement.
+// Clean bodies of seeds 300-309 in each of `poses`, for the arm joints' placement.
 template <typename Check>
 void for_each_arms_body(std::initializer_list<Pose> poses, Check check) {
-  for (Pose pose : poses) {
-    RandomBodyOptions options;
-    options.pose = pose;
-    for (uint64_t seed = 300; seed < 310; ++seed) {
-      GenOptions gen;
-      gen.target_triangles = 30000;
-      const SyntheticBody body = generate_body(random_body_params(seed, options), gen);
-      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
-      SCOPED_TRACE("pose " + std::to_string(static_cast<int>(pose)) + " seed " + std::to_string(seed));
-      check(body, r);
-    }
-  }
+  constexpr std::array<uint64_t, 10> kSeeds{300, 301, 302, 303, 304, 305, 306, 307, 308, 309};
+  for_each_body(poses, kSeeds, {}, [&](Pose, uint64_t, const SyntheticBody& body, const ExtractResult& r) {
+    check(body, r);
+  });
 }
 
 TEST(Synthetic, HangingArmsShoulderSitsUnderTheTopOfTheShoulder) {
