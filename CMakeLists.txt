@@ -55,7 +55,7 @@ add_custom_command(
 add_custom_target(bodyskel_kernel_sources DEPENDS ${BODYSKEL_KERNEL_HEADER})
 
 bodyskel_module(core DEPS Eigen3::Eigen TBB::tbb)
-bodyskel_module(io DEPS bodyskel_core OpenMeshCore pugixml::pugixml TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+bodyskel_module(io DEPS bodyskel_core OpenMeshCore pugixml::pugixml TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt)
 bodyskel_module(host DEPS bodyskel_core OpenCL::OpenCL)
 add_dependencies(bodyskel_host bodyskel_kernel_sources)
 target_include_directories(bodyskel_host PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

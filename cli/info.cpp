@@ -19,13 +19,18 @@ struct InfoArgs {
 
 void print_human(const MeshStats& s, const MeshMetadata& m) {
   const Vec3 size = s.box.extent();
+  const Vec3d lo = m.file_point(s.box.lo), hi = m.file_point(s.box.hi);
+  const int digits = m.origin.isZero() ? 6 : 12;  // far from the origin, enough to tell the corners apart
   fmt::print("file                {} ({})\n", m.source_path, m.format);
   fmt::print("vertices            {} ({} read, {} welded)\n", s.vertices, m.input_vertices, m.welded_vertices);
   fmt::print("triangles           {} ({} read, {} dropped)\n", s.triangles, m.input_triangles, m.dropped_triangles);
-  fmt::print("bounding box        min ({:.6g}, {:.6g}, {:.6g})  max ({:.6g}, {:.6g}, {:.6g})\n", s.box.lo.x(),
-             s.box.lo.y(), s.box.lo.z(), s.box.hi.x(), s.box.hi.y(), s.box.hi.z());
+  fmt::print("bounding box        min ({:.{}g}, {:.{}g}, {:.{}g})  max ({:.{}g}, {:.{}g}, {:.{}g})\n", lo.x(), digits,
+             lo.y(), digits, lo.z(), digits, hi.x(), digits, hi.y(), digits, hi.z(), digits);
   fmt::print("                    size ({:.6g}, {:.6g}, {:.6g})  diagonal {:.6g}\n", size.x(), size.y(), size.z(),
              s.box.diagonal());
+  if (!m.origin.isZero())
+    fmt::print("kept relative to    ({:.12g}, {:.12g}, {:.12g}): too far from the file's origin for float\n",
+               m.origin.x(), m.origin.y(), m.origin.z());
   fmt::print("components          {}\n", s.components);
   fmt::print("boundary edges      {}\n", s.boundary_edges);
   fmt::print("non-manifold edges  {}\n", s.non_manifold_edges);

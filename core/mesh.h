@@ -2,8 +2,9 @@
 //
 // Dense scans have millions of triangles, so the mesh is kept compact (12 bytes a
 // vertex, 12 a triangle) and adjacency is built on demand, in CSR form, by the stage
-// that needs it. Coordinates and units are the input file's own; every output is
-// written in them.
+// that needs it. Coordinates and units are the input file's own, less one offset
+// (MeshMetadata::origin) where the file lies too far from its origin for float to hold
+// it; every output is written in the file's coordinates.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,6 +47,15 @@ struct MeshMetadata {
   uint32_t welded_vertices = 0;            // vertices merged by welding
   uint32_t dropped_triangles = 0;          // degenerate or out-of-range faces dropped
   double load_seconds = 0.0;
+  // The file's coordinates of position (0, 0, 0): a file's coordinate is origin +
+  // position. Zero unless the file lies far from its own origin (georeferenced or
+  // scanner-frame coordinates, io/local_origin.h): float resolves 1/16.7M of a
+  // coordinate's size, 0.5 m at a UTM northing, so positions are kept relative.
+  Vec3d origin = Vec3d::Zero();
+  // `p` (a position of the mesh, or a point computed from them) in the file's coordinates.
+  Vec3d file_point(const Vec3& p) const { return origin + p.cast<double>(); }
+  // The inverse: a point in the file's coordinates as a position.
+  Vec3 local_point(const Vec3d& p) const { return (p - origin).cast<float>(); }
 };
 
 struct Aabb {

@@ -1,6 +1,6 @@
 #include "export/bvh_writer.h"
 
-#include "export/number_text.h"
+#include "io/number_text.h"
 #include "io/file_util.h"
 
 #include <ostream>

@@ -1,7 +1,7 @@
 #include "export/preview_svg.h"
 
 #include "core/error.h"
-#include "export/number_text.h"
+#include "io/number_text.h"
 #include "io/file_util.h"
 
 #include <Eigen/Geometry>

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/file_util.h"
+#include "io/local_origin.h"
 
 #include <Eigen/Geometry>
 #include <pugixml.hpp>
@@ -45,6 +46,7 @@ class ColladaReader {
       for (const pugi::xml_node g : root.child("library_geometries").children("geometry"))
         add_geometry(g, Mat4::Identity());
     }
+    set_positions(mesh_, points_);
     mesh_.meta.source_path = path_;
     mesh_.meta.format = "dae";
     mesh_.meta.input_vertices = mesh_.vertex_count();
@@ -240,12 +242,12 @@ class ColladaReader {
     if (!position_input) fail(what + " <vertices> has no POSITION input");
     const std::vector<Eigen::Vector3d>& pts = positions_of(resolve(position_input, "source", "input"));
 
-    const uint64_t base = mesh_.positions.size();
+    const uint64_t base = points_.size();
     if (base + pts.size() > UINT32_MAX) fail("more than 2^32 vertices");
-    mesh_.positions.reserve(base + pts.size());
+    points_.reserve(base + pts.size());
     for (const Eigen::Vector3d& p : pts) {
       const Eigen::Vector4d q = m * p.homogeneous();
-      mesh_.positions.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+      points_.push_back(q.head<3>());
     }
     for (const pugi::xml_node prim : mesh.children()) {
       const std::string_view tag = prim.name();
@@ -322,7 +324,8 @@ class ColladaReader {
   const std::string& path_;
   std::unordered_map<std::string, pugi::xml_node> ids_;
   std::unordered_map<const void*, std::vector<Eigen::Vector3d>> positions_;
-  Mesh mesh_;
+  Mesh mesh_;                  // triangles; positions from points_ at the end
+  std::vector<Vec3d> points_;  // world positions in double (io/local_origin.h)
 };
 
 }  // namespace

@@ -28,7 +28,8 @@
 
 namespace bodyskel {
 
-// Parses Collada XML text. Positions and triangles as read (not welded); meta.format =
+// Parses Collada XML text. Positions (transformed in double, stored relative to
+// meta.origin: io/local_origin.h) and triangles as read (not welded); meta.format =
 // "dae". Throws InputError naming `path`: malformed XML, not a <COLLADA> document, a
 // broken reference, a non-number in an array, an array shorter than its accessor or
 // <p> shorter than its count, an index out of range, an unsupported construct above.

@@ -1,5 +1,7 @@
 #include "io/collada_writer.h"
 
+#include "io/number_text.h"
+
 #include <charconv>
 #include <ostream>
 #include <string>
@@ -7,18 +9,6 @@
 namespace bodyskel {
 
 namespace {
-
-void append_number(std::string& s, float v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
-
-void append_number(std::string& s, uint64_t v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
 
 std::string xml_escape(const std::string& in) {
   std::string out;
@@ -79,21 +69,22 @@ void write_collada(std::ostream& out, const Mesh& mesh) {
        "      <mesh>\n"
        "        <source id=\"mesh-positions\">\n"
        "          <float_array id=\"mesh-positions-array\" count=\"";
-  append_number(s, uint64_t(3) * mesh.positions.size());
+  append_index(s, uint64_t(3) * mesh.positions.size());
   s += "\">";
+  const Vec3d& origin = mesh.meta.origin;  // the file's coordinates: io/local_origin.h
   for (const Vec3& p : mesh.positions) {
     s += '\n';
-    append_number(s, p.x());
+    append_coordinate(s, origin.x(), p.x());
     s += ' ';
-    append_number(s, p.y());
+    append_coordinate(s, origin.y(), p.y());
     s += ' ';
-    append_number(s, p.z());
+    append_coordinate(s, origin.z(), p.z());
     w.maybe_flush();
   }
   s += "</float_array>\n"
        "          <technique_common>\n"
        "            <accessor source=\"#mesh-positions-array\" count=\"";
-  append_number(s, uint64_t(mesh.positions.size()));
+  append_index(s, mesh.positions.size());
   s += "\" stride=\"3\">\n"
        "              <param name=\"X\" type=\"float\"/>\n"
        "              <param name=\"Y\" type=\"float\"/>\n"
@@ -105,17 +96,17 @@ void write_collada(std::ostream& out, const Mesh& mesh) {
        "          <input semantic=\"POSITION\" source=\"#mesh-positions\"/>\n"
        "        </vertices>\n"
        "        <triangles count=\"";
-  append_number(s, uint64_t(mesh.triangles.size()));
+  append_index(s, mesh.triangles.size());
   s += "\">\n"
        "          <input semantic=\"VERTEX\" source=\"#mesh-vertices\" offset=\"0\"/>\n"
        "          <p>";
   for (const Tri& t : mesh.triangles) {
     s += '\n';
-    append_number(s, uint64_t(t[0]));
+    append_index(s, t[0]);
     s += ' ';
-    append_number(s, uint64_t(t[1]));
+    append_index(s, t[1]);
     s += ' ';
-    append_number(s, uint64_t(t[2]));
+    append_index(s, t[2]);
     w.maybe_flush();
   }
   s += "</p>\n"

@@ -4,8 +4,9 @@
 // <asset> carries <up_axis> and <unit> from Mesh::meta when the input declared them
 // (a negative up axis has no Collada spelling and is left out). The <created> and
 // <modified> dates the schema requires are fixed at the epoch so that the same mesh
-// always gives the same bytes. Coordinates are written with the shortest text that reads
-// back as the same float (std::to_chars).
+// always gives the same bytes. Coordinates are the file's (Mesh::meta.origin added),
+// written with the shortest text that reads back as the same float, or as the same double
+// where there is an origin (io/number_text.h).
 #pragma once
 
 #include "core/mesh.h"

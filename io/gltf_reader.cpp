@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/file_util.h"
+#include "io/local_origin.h"
 
 #include <Eigen/Geometry>
 #include <tiny_gltf.h>
@@ -65,6 +66,7 @@ class GltfReader {
     visited_.assign(g_.nodes.size(), 0);
     for (int r : roots) walk(r, Mat4::Identity());
 
+    set_positions(mesh_, points_);
     mesh_.meta.source_path = path_;
     mesh_.meta.format = binary ? "glb" : "gltf";
     mesh_.meta.declared_up = SignedAxis{Axis::Y, 1};
@@ -168,14 +170,14 @@ class GltfReader {
       if (g_.accessors[pos->second].componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
         fail(what + " POSITION is not float (quantized positions are not supported)");
 
-      const uint64_t base = mesh_.positions.size();
+      const uint64_t base = points_.size();
       if (base + pv.count > UINT32_MAX) fail("more than 2^32 vertices");
-      mesh_.positions.reserve(base + pv.count);
+      points_.reserve(base + pv.count);
       for (size_t i = 0; i < pv.count; ++i) {
         float xyz[3];
         std::memcpy(xyz, pv.p(i), sizeof xyz);
         const Eigen::Vector4d q = m * Eigen::Vector4d(xyz[0], xyz[1], xyz[2], 1.0);
-        mesh_.positions.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+        points_.push_back(q.head<3>());
       }
 
       std::vector<uint32_t> idx;
@@ -219,7 +221,8 @@ class GltfReader {
   const tinygltf::Model& g_;
   const std::string& path_;
   std::vector<uint8_t> visited_;
-  Mesh mesh_;
+  Mesh mesh_;                  // triangles; positions from points_ at the end
+  std::vector<Vec3d> points_;  // world positions in double (io/local_origin.h)
 };
 
 }  // namespace

@@ -22,8 +22,9 @@
 namespace bodyskel {
 
 // Parses glTF JSON or GLB bytes (told apart by the "glTF" magic); external buffers are
-// looked up relative to `base_dir` (empty: none are read). Positions and triangles as
-// read (not welded); meta.format = "gltf" or "glb". Throws InputError naming `path`:
+// looked up relative to `base_dir` (empty: none are read). Positions (transformed in
+// double, stored relative to meta.origin: io/local_origin.h) and triangles as read (not
+// welded); meta.format = "gltf" or "glb". Throws InputError naming `path`:
 // malformed JSON or GLB, a missing buffer, an accessor outside its buffer, an index out
 // of range, a node cycle, an unsupported construct above.
 Mesh parse_gltf(std::string_view bytes, const std::string& path, const std::string& base_dir);

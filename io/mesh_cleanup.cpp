@@ -449,7 +449,7 @@ CleanupReport weld_and_clean(Mesh& m, const LoadOptions& opt) {
       },
       [](size_t a, size_t b) { return std::min(a, b); });
   if (bad != SIZE_MAX) {
-    const Vec3& p = m.positions[bad];
+    const Vec3d p = m.meta.file_point(m.positions[bad]);
     throw InputError(where, "vertex " + std::to_string(bad) + " has a non-finite coordinate (" +
                                 std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")");
   }

@@ -11,6 +11,8 @@
 #include "io/ply_fast_reader.h"
 #include "io/stl_fast_reader.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -76,6 +78,12 @@ void save_mesh(const std::string& path, const Mesh& mesh) {
       throw OutputError(path, "triangle " + std::to_string(t) + " references a vertex beyond the " +
                                   std::to_string(n) + " the mesh has");
   }
+  // OpenMesh's writers take float points: they cannot hold a mesh far from its origin.
+  if (ext != ".dae" && !mesh.meta.origin.isZero())
+    throw OutputError(path, fmt::format("the mesh lies far from its file's origin (positions relative to ({:.12g}, "
+                                        "{:.12g}, {:.12g})), which '{}' files written through OpenMesh's float "
+                                        "points cannot hold; write .dae instead",
+                                        mesh.meta.origin.x(), mesh.meta.origin.y(), mesh.meta.origin.z(), ext));
   write_atomically(path, [&](std::ostream& out) {
     if (ext == ".dae") write_collada(out, mesh);
     else write_with_openmesh(out, mesh, ext, path);

@@ -73,6 +73,14 @@ double short_float(float v) {
   std::from_chars(buf, r.ptr, d);
   return d;
 }
+
+// A coordinate of the mesh's box in the file's frame (MeshMetadata::file_point).
+double file_coordinate(double origin, float v) { return origin == 0.0 ? short_float(v) : origin + v; }
+
+nlohmann::json file_corner(const MeshMetadata& meta, const Vec3& p) {
+  return {file_coordinate(meta.origin.x(), p.x()), file_coordinate(meta.origin.y(), p.y()),
+          file_coordinate(meta.origin.z(), p.z())};
+}
 }  // namespace
 
 nlohmann::json to_json(const MeshStats& s, const MeshMetadata& meta) {
@@ -82,12 +90,14 @@ nlohmann::json to_json(const MeshStats& s, const MeshMetadata& meta) {
   j["vertices"] = s.vertices;
   j["triangles"] = s.triangles;
   if (s.vertices > 0) {
-    j["bounding_box"] = {{"min", {short_float(s.box.lo.x()), short_float(s.box.lo.y()), short_float(s.box.lo.z())}},
-                         {"max", {short_float(s.box.hi.x()), short_float(s.box.hi.y()), short_float(s.box.hi.z())}},
+    j["bounding_box"] = {{"min", file_corner(meta, s.box.lo)},
+                         {"max", file_corner(meta, s.box.hi)},
                          {"diagonal", short_float(s.box.diagonal())}};
   } else {
     j["bounding_box"] = nullptr;
   }
+  j["origin"] = meta.origin.isZero() ? nlohmann::json(nullptr)
+                                     : nlohmann::json{meta.origin.x(), meta.origin.y(), meta.origin.z()};
   j["components"] = s.components;
   j["boundary_edges"] = s.boundary_edges;
   j["non_manifold_edges"] = s.non_manifold_edges;

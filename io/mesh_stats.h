@@ -27,7 +27,8 @@ MeshStats mesh_stats(const Mesh& mesh);
 // The stats plus what the file declared and what loading did (meta): format, up axis
 // and units (null when the file says nothing), input counts, welded vertices, load
 // time. degenerate_faces adds the faces dropped on load (meta.dropped_triangles) to
-// those still in the mesh, so it describes the file.
+// those still in the mesh, so it describes the file. The bounding box is in the file's
+// coordinates; "origin" is meta.origin (io/local_origin.h), null when zero.
 nlohmann::json to_json(const MeshStats& stats, const MeshMetadata& meta);
 
 }  // namespace bodyskel

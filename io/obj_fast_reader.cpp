@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/file_util.h"
+#include "io/local_origin.h"
 
 #include <tbb/parallel_for.h>
 
@@ -17,7 +18,8 @@ namespace {
 // came before the chunk, which is known only after all chunks are parsed; such corners
 // hold (chunk-local vertex count + index) and are listed in `relative` to be offset.
 struct ObjChunk {
-  std::vector<Vec3> positions;
+  std::vector<Vec3d> positions;    // in double: the origin is chosen from all chunks' box
+  Eigen::AlignedBox3d box;
   std::vector<int64_t> corners;    // 3 per triangle, 0-based
   std::vector<size_t> relative;    // positions in `corners` still to be offset
   uint64_t lines = 0;              // lines fully parsed
@@ -58,9 +60,9 @@ void parse_chunk(const char* begin, const char* end, ObjChunk& out) {
     const char* p = skip_blanks(line, eol);
     if (eol - p >= 2 && is_blank(p[1])) {
       if (p[0] == 'v') {
-        float xyz[3];
+        double xyz[3];
         p += 1;
-        for (float& c : xyz) {
+        for (double& c : xyz) {
           if (!next_number(p, eol, c)) {
             out.failed = true;
             out.error = "'v' needs three numbers";
@@ -68,6 +70,7 @@ void parse_chunk(const char* begin, const char* end, ObjChunk& out) {
           }
         }
         out.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        out.box.extend(out.positions.back());
       } else if (p[0] == 'f') {
         poly.clear();
         p += 1;
@@ -124,7 +127,9 @@ Mesh parse_obj(std::string_view text, const std::string& path) {
 
   std::vector<uint64_t> vertex_offset(n + 1, 0), corner_offset(n + 1, 0);
   uint64_t line_base = 0;
+  Eigen::AlignedBox3d box;
   for (size_t i = 0; i < n; ++i) {
+    box.extend(chunks[i].box);
     if (chunks[i].failed)
       throw InputError(path, "line " + std::to_string(line_base + chunks[i].lines + 1) + ": " + chunks[i].error);
     line_base += chunks[i].lines;
@@ -136,12 +141,14 @@ Mesh parse_obj(std::string_view text, const std::string& path) {
     throw InputError(path, "more than 2^32 vertices or triangles");
 
   Mesh mesh;
+  mesh.meta.origin = local_origin(box);
   mesh.positions.resize(nv);
   mesh.triangles.resize(corner_offset[n] / 3);
   std::vector<int64_t> bad(n, -1);  // per chunk: first corner out of range
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
     ObjChunk& c = chunks[i];
-    std::copy(c.positions.begin(), c.positions.end(), mesh.positions.begin() + vertex_offset[i]);
+    std::transform(c.positions.begin(), c.positions.end(), mesh.positions.begin() + vertex_offset[i],
+                   [&](const Vec3d& p) { return mesh.meta.local_point(p); });
     for (size_t r : c.relative) c.corners[r] += static_cast<int64_t>(vertex_offset[i]);
     uint32_t* dst = mesh.triangles.empty() ? nullptr : mesh.triangles[0].data() + corner_offset[i];
     for (size_t k = 0; k < c.corners.size(); ++k) {

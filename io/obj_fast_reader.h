@@ -19,8 +19,9 @@
 
 namespace bodyskel {
 
-// Parses OBJ text. Positions and triangles are as in the file (not welded, degenerate
-// faces kept); meta.format = "obj", meta.input_vertices / input_triangles set.
+// Parses OBJ text. Positions (parsed in double, stored relative to meta.origin:
+// io/local_origin.h) and triangles are as in the file (not welded, degenerate faces
+// kept); meta.format = "obj", meta.input_vertices / input_triangles set.
 // Throws InputError naming `path` and the line: a `v` line without three numbers, a face
 // with fewer than three corners or an index of 0, an index out of range.
 Mesh parse_obj(std::string_view text, const std::string& path);

@@ -2,9 +2,9 @@
 
 #include "core/error.h"
 #include "io/file_util.h"
+#include "io/local_origin.h"
 #include "io/ply_header.h"
 
-#include <tbb/parallel_for.h>
 
 #include <bit>
 #include <charconv>
@@ -165,6 +165,7 @@ class BinaryBody {
   const std::string& path_;
 };
 
+// Both bodies read positions in double, set through set_positions (io/local_origin.h).
 void read_binary(std::string_view bytes, const PlyHeader& h, const Layout& l, Mesh& mesh, const std::string& path) {
   const bool file_big = h.encoding == PlyEncoding::BinaryBigEndian;
   const bool host_big = std::endian::native == std::endian::big;
@@ -176,7 +177,6 @@ void read_binary(std::string_view bytes, const PlyHeader& h, const Layout& l, Me
     if (e.properties.empty()) continue;
     const size_t stride = e.fixed_size();
     if (static_cast<int>(ei) == l.element_vertex) {
-      mesh.positions.resize(e.count);
       const PlyProperty &X = e.properties[l.px], &Y = e.properties[l.py], &Z = e.properties[l.pz];
       if (stride > 0) {
         size_t ox = 0, oy = 0, oz = 0, off = 0;
@@ -187,26 +187,25 @@ void read_binary(std::string_view bytes, const PlyHeader& h, const Layout& l, Me
           off += ply_type_size(e.properties[k].type);
         }
         const char* base = body.block(e, stride);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, e.count, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
-          for (size_t i = r.begin(); i < r.end(); ++i) {
-            const char* rec = base + i * stride;
-            mesh.positions[i] = Vec3(static_cast<float>(binary_value(rec + ox, X.type, swap)),
-                                     static_cast<float>(binary_value(rec + oy, Y.type, swap)),
-                                     static_cast<float>(binary_value(rec + oz, Z.type, swap)));
-          }
+        set_positions(mesh, e.count, [&](size_t i) {
+          const char* rec = base + i * stride;
+          return Vec3d(binary_value(rec + ox, X.type, swap), binary_value(rec + oy, Y.type, swap),
+                       binary_value(rec + oz, Z.type, swap));
         });
       } else {
+        std::vector<Vec3d> points(e.count);
         for (uint64_t i = 0; i < e.count; ++i) {
-          Vec3& p = mesh.positions[i];
+          Vec3d& p = points[i];
           body.record(
               e, i,
               [&](size_t k, const char* ptr) {
-                if (static_cast<int>(k) == l.px) p.x() = static_cast<float>(binary_value(ptr, X.type, swap));
-                if (static_cast<int>(k) == l.py) p.y() = static_cast<float>(binary_value(ptr, Y.type, swap));
-                if (static_cast<int>(k) == l.pz) p.z() = static_cast<float>(binary_value(ptr, Z.type, swap));
+                if (static_cast<int>(k) == l.px) p.x() = binary_value(ptr, X.type, swap);
+                if (static_cast<int>(k) == l.py) p.y() = binary_value(ptr, Y.type, swap);
+                if (static_cast<int>(k) == l.pz) p.z() = binary_value(ptr, Z.type, swap);
               },
               [](size_t, size_t, const char*) {});
         }
+        set_positions(mesh, points);
       }
     } else if (static_cast<int>(ei) == l.element_face) {
       const PlyProperty& list = e.properties[l.pindex];
@@ -269,12 +268,13 @@ class AsciiBody {
 
 void read_ascii(std::string_view bytes, const PlyHeader& h, const Layout& l, Mesh& mesh, const std::string& path) {
   AsciiBody body(bytes, h.body_offset, path);
+  std::vector<Vec3d> points;
   for (size_t ei = 0; ei < h.elements.size(); ++ei) {
     const PlyElement& e = h.elements[ei];
     const bool is_vertex = static_cast<int>(ei) == l.element_vertex;
     const bool is_face = static_cast<int>(ei) == l.element_face;
     if (e.properties.empty()) continue;
-    if (is_vertex) mesh.positions.resize(e.count);
+    if (is_vertex) points.resize(e.count);
     FaceSink sink(mesh, h.elements[l.element_vertex].count, path);
     for (uint64_t i = 0; i < e.count; ++i) {
       sink.poly.clear();
@@ -289,7 +289,7 @@ void read_ascii(std::string_view bytes, const PlyHeader& h, const Layout& l, Mes
             else body.token(e, i);
           }
         } else if (is_vertex && (ik == l.px || ik == l.py || ik == l.pz)) {
-          mesh.positions[i][ik == l.px ? 0 : ik == l.py ? 1 : 2] = body.number<float>(e, i);
+          points[i][ik == l.px ? 0 : ik == l.py ? 1 : 2] = body.number<double>(e, i);
         } else {
           body.token(e, i);
         }
@@ -297,6 +297,7 @@ void read_ascii(std::string_view bytes, const PlyHeader& h, const Layout& l, Mes
       if (is_face) sink.emit(i);
     }
   }
+  set_positions(mesh, points);
 }
 
 }  // namespace

@@ -7,9 +7,10 @@
 // decodes fixed-layout vertex records in parallel (TBB) and walks faces with bounds
 // checks on every record, so a truncated body is reported, never read past.
 //
-// Reads x, y, z of the "vertex" element (any scalar type, converted to float) and the
-// "face" element's vertex_indices (or vertex_index) list of any integer type; polygons
-// are fan-triangulated; every other element and property is skipped.
+// Reads x, y, z of the "vertex" element (any scalar type, read in double: see
+// io/local_origin.h) and the "face" element's vertex_indices (or vertex_index) list of
+// any integer type; polygons are fan-triangulated; every other element and property is
+// skipped.
 #pragma once
 
 #include "core/mesh.h"
@@ -19,8 +20,8 @@
 
 namespace bodyskel {
 
-// Parses a whole PLY file held in `bytes`. Positions and triangles are as in the file
-// (not welded, degenerate faces kept); meta.format = "ply", input counts set.
+// Parses a whole PLY file held in `bytes`. Positions (relative to meta.origin) and
+// triangles are as in the file (not welded, degenerate faces kept); meta.format = "ply", input counts set.
 // Throws InputError naming `path`: bad header, truncated body, non-number in an ASCII
 // body, a face with fewer than three corners or an index out of range.
 Mesh parse_ply(std::string_view bytes, const std::string& path);

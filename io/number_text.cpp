@@ -1,4 +1,4 @@
-#include "export/number_text.h"
+#include "io/number_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -10,6 +10,13 @@ void append_number(std::string& out, float x) {
   if (x == 0.0f) x = 0.0f;  // no "-0"
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, static_cast<size_t>(r.ptr - buf));
+}
+
+void append_coordinate(std::string& out, double origin, float local) {
+  if (origin == 0.0) return append_number(out, local);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, origin + static_cast<double>(local));
   out.append(buf, static_cast<size_t>(r.ptr - buf));
 }
 
