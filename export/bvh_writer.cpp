@@ -47,9 +47,10 @@ void write_bvh(const std::string& path, const RigInput& rig, JointNaming naming)
   int channels = 0;
   append_joint(text, rig, Joint::Pelvis, naming, 0, channels);
   text += "MOTION\nFrames: 1\nFrame Time: 0.0333333\n";
+  // The root's position is the one absolute coordinate: in the file's frame.
   const Vec3& pelvis = rig.joints[Joint::Pelvis];
   for (int k = 0; k < 3; ++k) {
-    append_number(text, pelvis[k]);
+    append_coordinate(text, rig.mesh->meta.origin[k], pelvis[k]);
     text += ' ';
   }
   for (int c = 3; c < channels; ++c) text += c + 1 < channels ? "0 " : "0";

@@ -224,6 +224,16 @@ void add_scene(pugi::xml_node root, const RigInput& rig, JointNaming naming) {
   std::string skeleton = "#";  // appended, not "#" + sid: GCC 12 warns (-Wrestrict) on that falsely
   skeleton += collada_joint_sid(Joint::Pelvis, naming);
   instance.append_child("skeleton").text().set(skeleton.c_str());
+  if (const Vec3d& o = rig.mesh->meta.origin; !o.isZero()) {  // export/rig.h: the rig stays relative to it
+    std::string text;
+    for (int k = 0; k < 3; ++k) {
+      if (k) text += ' ';
+      append_coordinate(text, o[k], 0.0f);
+    }
+    pugi::xml_node technique = scene.append_child("extra").append_child("technique");
+    technique.append_attribute("profile") = "bodyskel";
+    technique.append_child("file_origin").text().set(text.c_str());
+  }
   root.append_child("scene").append_child("instance_visual_scene").append_attribute("url") = "#scene";
 }
 

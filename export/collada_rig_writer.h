@@ -10,6 +10,8 @@
 // axes, so a body standing along -y is declared Y_UP) and its unit (when known; Collada
 // then defaults to metres). Joint names follow `naming`; ids and sids are those names with
 // every character that an XML NCName cannot hold (such as Mixamo's ':') replaced by '_'.
+// A mesh with an origin (export/rig.h) is written relative to it, which the visual scene
+// records: <extra><technique profile="bodyskel"><file_origin>x y z</file_origin>.
 #pragma once
 
 #include "export/rig.h"

@@ -104,6 +104,11 @@ tinygltf::Model build_model(const RigInput& rig, const SkinWeights& skin, JointN
   root.children = {kFirstJoint + static_cast<int>(Joint::Pelvis)};
   if (!q.isApprox(Eigen::Quaterniond::Identity())) root.rotation = {q.x(), q.y(), q.z(), q.w()};
   if (scale != 1.0) root.scale = {scale, scale, scale};
+  if (const Vec3d& o = mesh.meta.origin; !o.isZero()) {  // export/rig.h: the rig stays relative to it
+    root.extras = tinygltf::Value(tinygltf::Value::Object{
+        {"file_origin", tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(o.x()), tinygltf::Value(o.y()),
+                                                               tinygltf::Value(o.z())})}});
+  }
   model.nodes.push_back(root);
 
   tinygltf::Skin gskin;

@@ -9,7 +9,8 @@
 // joints below "rig" gets joints.json back exactly. Joint nodes have translations only (the
 // rest pose has no rotations). The skin lists all 21 joints in Joint order (JOINTS_0 values
 // are Joint values); leaves carry no weight. JOINTS_0 unsigned byte, WEIGHTS_0 float, up to
-// 4 influences, normalised.
+// 4 influences, normalised. A mesh with an origin (export/rig.h) is written relative to
+// it, and "rig" records it in its extras: {"file_origin": [x, y, z]}, in input units.
 #pragma once
 
 #include "export/rig.h"

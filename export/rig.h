@@ -50,8 +50,13 @@ std::optional<JointNaming> parse_joint_naming(std::string_view text);
 // The name of `j` in the scheme `naming` (table above). The views are static.
 std::string_view exported_joint_name(Joint j, JointNaming naming);
 
+// A mesh far from its file's origin (Mesh::meta.origin, io/local_origin.h): the skinned
+// files (glTF, Collada) stay relative to that origin and record it as "file_origin".
+// Skinning blends joint matrices; with the offset in their translations a float viewer
+// would scatter the vertices by its rounding (0.5 m at a UTM northing). The BVH, with no
+// skin, places its root in the file's coordinates.
 struct RigInput {
-  const Mesh* mesh = nullptr;              // input coordinates and units
+  const Mesh* mesh = nullptr;              // input coordinates (less mesh->meta.origin) and units
   JointPositions joints;                   // same coordinates
   std::span<const uint8_t> vertex_part;    // Part per vertex; kNoPart allowed; empty = all kNoPart
   std::vector<std::vector<Vec3>> curve_skeleton;  // polylines, for the preview only

@@ -4,12 +4,12 @@
 #include "export/bvh_writer.h"
 #include "export/collada_rig_writer.h"
 #include "export/gltf_writer.h"
+#include "io/number_text.h"
 #include "export/preview_svg.h"
 #include "export/rig.h"
 #include "export/skin_weights.h"
 #include "io/file_util.h"
 
-#include <fmt/format.h>
 #include <tbb/task_group.h>
 
 #include <filesystem>
@@ -22,17 +22,31 @@ namespace {
 
 nlohmann::json vec(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
 
+// A position of the mesh (a joint, a skeleton node) in the file's coordinates.
+nlohmann::json file_vec(const Mesh& mesh, const Vec3& p) {
+  const Vec3d q = mesh.meta.file_point(p);
+  return nlohmann::json::array({q.x(), q.y(), q.z()});
+}
+
 void write_json(const std::string& path, const nlohmann::json& j) {
   write_atomically(path, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
 }
 
-void write_curve_skeleton(const std::string& dir, const ExtractResult& r) {
+void write_curve_skeleton(const std::string& dir, const Mesh& mesh, const ExtractResult& r) {
   const auto lines = r.skeleton_polylines();
   write_atomically(dir + "/curve_skeleton.obj", [&](std::ostream& os) {
     os << "# bodyskel curve skeleton: one polyline per body part, ending at its attachment\n";
     size_t base = 1;
+    std::string v;
     for (const auto& line : lines) {
-      for (const Vec3& p : line) os << fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
+      for (const Vec3& p : line) {
+        v.assign(1, 'v');
+        for (int k = 0; k < 3; ++k) {
+          v += ' ';
+          append_coordinate(v, mesh.meta.origin[k], p[k]);
+        }
+        os << v << '\n';
+      }
       os << 'l';
       for (size_t i = 0; i < line.size(); ++i) os << ' ' << base + i;
       os << '\n';
@@ -44,7 +58,7 @@ void write_curve_skeleton(const std::string& dir, const ExtractResult& r) {
     const PartSkeleton& part = r.skeleton.parts[p];
     nlohmann::json nodes = nlohmann::json::array();
     for (const SkeletonNode& n : part.nodes)
-      nodes.push_back({{"position", vec(r.frame.to_input(n.position))},
+      nodes.push_back({{"position", file_vec(mesh, r.frame.to_input(n.position))},
                        {"geodesic", n.distance},
                        {"perimeter", n.perimeter},
                        {"closed", n.closed},
@@ -63,13 +77,22 @@ void write_debug(const std::string& dir, const Mesh& mesh, const ExtractResult& 
   // Parts coloured: torso grey, left arm red, right arm green, left leg blue, right leg yellow.
   static const uint8_t kColors[kPartCount + 1][3] = {
       {160, 160, 160}, {220, 50, 50}, {50, 180, 60}, {50, 90, 220}, {230, 200, 40}, {0, 0, 0}};
+  // In the file's coordinates: as floats, or as doubles where float cannot hold them.
+  const bool far = !mesh.meta.origin.isZero();
+  const char* type = far ? "double" : "float";
   write_atomically(dir + "/labels.ply", [&](std::ostream& os) {
     os << "ply\nformat binary_little_endian 1.0\ncomment bodyskel part labels\n"
-       << "element vertex " << mesh.vertex_count() << "\nproperty float x\nproperty float y\nproperty float z\n"
+       << "element vertex " << mesh.vertex_count() << "\nproperty " << type << " x\nproperty " << type
+       << " y\nproperty " << type << " z\n"
        << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar part\n"
        << "element face " << mesh.triangle_count() << "\nproperty list uchar uint vertex_indices\nend_header\n";
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
-      os.write(reinterpret_cast<const char*>(mesh.positions[v].data()), 12);
+      if (far) {
+        const Vec3d p = mesh.meta.file_point(mesh.positions[v]);
+        os.write(reinterpret_cast<const char*>(p.data()), 24);
+      } else {
+        os.write(reinterpret_cast<const char*>(mesh.positions[v].data()), 12);
+      }
       const uint8_t part = r.segmentation.vertex_part[v];
       os.write(reinterpret_cast<const char*>(kColors[std::min<int>(part, kPartCount)]), 3);
       os.put(static_cast<char>(part));
@@ -109,7 +132,7 @@ nlohmann::json joints_json(const Mesh& mesh, const ExtractResult& r) {
   nlohmann::json joints = nlohmann::json::object(), parents = nlohmann::json::object();
   for (int j = 0; j < kJointCount; ++j) {
     const Joint joint = static_cast<Joint>(j);
-    joints[std::string(joint_name(joint))] = vec(r.joints[joint]);
+    joints[std::string(joint_name(joint))] = file_vec(mesh, r.joints[joint]);
     if (auto p = joint_parent(joint)) parents[std::string(joint_name(joint))] = std::string(joint_name(*p));
   }
   nlohmann::json timings = nlohmann::json::object();
@@ -139,7 +162,7 @@ void write_outputs(const std::string& out_dir, const Mesh& mesh, const ExtractRe
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw OutputError(out_dir, "cannot create the output folder: " + ec.message());
-  write_curve_skeleton(out_dir, r);
+  write_curve_skeleton(out_dir, mesh, r);
   if (opt.debug) write_debug(out_dir, mesh, r);
   if (opt.glb || opt.dae || opt.bvh || opt.svg) {
     const std::optional<JointNaming> naming = parse_joint_naming(opt.naming);

@@ -185,6 +185,32 @@ TEST(GltfWriter, BindPoseStandsUprightInMetresWhateverTheInputFrame) {
   EXPECT_LT(worst, 1e-5);
 }
 
+TEST(GltfWriter, MeshFarFromItsOriginIsRiggedRelativeToItAndRecordsIt) {
+  // The z-up decimetre body at UTM-like coordinates (io/local_origin.h): skinned, it lands
+  // where the body near the origin does (export/rig.h says why), and "rig" records the
+  // origin; the file still validates.
+  CapsuleBody far = body_z_up();
+  const Vec3d origin(5123456.7, -512345.6, 234.5);
+  far.mesh.meta.origin = origin;
+  const std::string path = testing::scratch_dir("gltf") + "/far.glb";
+  write_glb(path, testing::rig_input(far), weights_of(body_z_up()), JointNaming::Bodyskel);
+  const ReadBack r = read_glb(path);
+  const std::vector<Eigen::Vector3d> skinned = r.skinned();
+  const CapsuleBody& original = body_y_up();
+  double worst = 0;
+  for (size_t v = 0; v < skinned.size(); ++v)
+    worst = std::max(worst, (skinned[v] - original.mesh.positions[v].cast<double>()).norm());
+  EXPECT_LT(worst, 1e-5);
+  const tinygltf::Value& recorded = r.model.nodes.at(r.node("rig")).extras.Get("file_origin");
+  ASSERT_TRUE(recorded.IsArray());
+  ASSERT_EQ(recorded.ArrayLen(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(recorded.Get(k).GetNumberAsDouble(), origin[k]);
+  const testing::CommandResult check = testing::validate_gltf(path);
+  ASSERT_NE(check.exit_code, 2) << check.output;
+  EXPECT_EQ(nlohmann::json::parse(check.output)["issues"]["numErrors"], 0) << check.output;
+  EXPECT_FALSE(read_glb(write(body_z_up(), "near")).model.nodes.at(1).extras.Has("file_origin"));  // clears the folder
+}
+
 TEST(GltfWriter, PosingTheElbowMovesTheForearmOnly) {
   const CapsuleBody& body = body_z_up();
   const ReadBack r = read_glb(write(body, "pose", JointNaming::Mixamo));
