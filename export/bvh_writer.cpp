@@ -1,7 +1,7 @@
 #include "export/bvh_writer.h"
 
-#include "io/number_text.h"
 #include "io/file_util.h"
+#include "io/number_text.h"
 
 #include <ostream>
 

@@ -1,8 +1,8 @@
 #include "export/collada_rig_writer.h"
 
 #include "core/error.h"
-#include "io/number_text.h"
 #include "io/file_util.h"
+#include "io/number_text.h"
 
 #include <pugixml.hpp>
 #include <tbb/parallel_invoke.h>

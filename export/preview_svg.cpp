@@ -1,8 +1,8 @@
 #include "export/preview_svg.h"
 
 #include "core/error.h"
-#include "io/number_text.h"
 #include "io/file_util.h"
+#include "io/number_text.h"
 
 #include <Eigen/Geometry>
 #include <tbb/parallel_invoke.h>

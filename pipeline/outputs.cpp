@@ -4,11 +4,11 @@
 #include "export/bvh_writer.h"
 #include "export/collada_rig_writer.h"
 #include "export/gltf_writer.h"
-#include "io/number_text.h"
 #include "export/preview_svg.h"
 #include "export/rig.h"
 #include "export/skin_weights.h"
 #include "io/file_util.h"
+#include "io/number_text.h"
 
 #include <tbb/task_group.h>
 
