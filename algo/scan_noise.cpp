@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <vector>
 
@@ -39,11 +40,21 @@ float median_edge(const Mesh& mesh) {
   return lengths[lengths.size() / 2];
 }
 
+// The edge a body's surface (~0.59 stature^2: Du Bois' 1.8 m^2 at 1.75 m) would have as
+// that many equilateral triangles: the mesh's spacing from its count alone, which noise
+// does not lengthen.
+float count_edge(const Mesh& mesh, float stature) {
+  return stature * std::sqrt(4.0f * 0.59f / (std::sqrt(3.0f) * static_cast<float>(mesh.triangle_count())));
+}
+
 // 1 / (radius in the mesh's units)^2 when the mesh is to be smoothed, else 0.
 float smoothing_scale(const Mesh& mesh, float stature, const ScanNoiseOptions& opt) {
   if (opt.passes == 0 || !(opt.radius > 0) || !(stature > 0) || mesh.triangle_count() == 0) return 0;
-  if (!(median_edge(mesh) < opt.max_median_edge * stature)) return 0;
-  const float radius = opt.radius * stature;
+  const float measured = median_edge(mesh), expected = count_edge(mesh, stature);
+  if (!(std::min(measured, expected) < opt.max_median_edge * stature)) return 0;
+  // Noise along the normals lengthens an edge to sqrt(e^2 + 2 sigma^2).
+  const float noise = std::sqrt(std::max(0.0f, (measured * measured - expected * expected) / 2));
+  const float radius = std::max(opt.radius * stature, opt.noise_radius * noise);
   return 1.0f / (radius * radius);
 }
 

@@ -49,6 +49,24 @@ TEST(ScanNoise, NoiseIsAveragedAwayAndTheShapeKept) {
   EXPECT_LT(std::abs(after.mean), 0.00005) << after.mean;
 }
 
+TEST(ScanNoise, HeavyNoiseIsAveragedOverAWiderRadius) {
+  // 3 mm of noise lengthens the 1.6 mm edges to ~4.5 mm: past the 3 mm gate, which the
+  // triangle count still passes, and past the 4 mm radius, which then grows with it.
+  const Mesh noisy = noisy_sphere(0.003f);
+  const RadialError before = radial_error(noisy);
+  Mesh m = noisy;
+  ASSERT_TRUE(smooth_scan_noise(m, vertex_adjacency(m), kStature));
+  const RadialError after = radial_error(m);
+  EXPECT_LT(after.rms, 0.5 * before.rms) << before.rms;  // measured 0.40
+  EXPECT_LT(std::abs(after.mean), 0.1 * before.rms) << after.mean;  // the sphere kept
+  // At the fixed radius most neighbours lie outside it.
+  ScanNoiseOptions fixed;
+  fixed.noise_radius = 0;
+  Mesh narrow = noisy;
+  ASSERT_TRUE(smooth_scan_noise(narrow, vertex_adjacency(narrow), kStature, fixed));
+  EXPECT_GT(radial_error(narrow).rms, 0.7 * before.rms);  // measured 0.89
+}
+
 TEST(ScanNoise, ParallelPassesEqualTheReference) {
   Mesh fast = noisy_sphere(0.0005f, 150, 300);
   Mesh reference = fast;
