@@ -718,6 +718,14 @@ BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const 
   return frame;
 }
 
+BodyFrame reversed_facing(BodyFrame frame) {
+  frame.forward = -frame.forward;
+  frame.left = -frame.left;
+  frame.rotation.row(0) = -frame.rotation.row(0);
+  frame.rotation.row(1) = -frame.rotation.row(1);
+  return frame;
+}
+
 Mesh canonical_copy(const Mesh& mesh, const BodyFrame& frame) {
   Mesh out;
   out.triangles = mesh.triangles;

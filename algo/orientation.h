@@ -100,7 +100,8 @@ struct BodyFrame {
                                // ", floor" when taken from floor_normal, ", balanced" when
                                // turned by the balance check (balance_max_deg)
   // "override"; "feet" (they reach ahead of the shins); "shanks" where the feet are not
-  // seen (cut off or hidden at the floor): the knees lean ahead of the ankles.
+  // seen (cut off or hidden at the floor): the knees lean ahead of the ankles; "feet,
+  // smoothed" (pipeline/extract) where only a dense scan's smoothed copy showed the feet.
   std::string forward_source;
   // The facing direction came from the shanks: it, and so left and right, may be reversed
   // (measured: 1 of 67 bodies with the soles cut 1-6 % of stature up, 3 at 8 %).
@@ -119,6 +120,11 @@ struct BodyFrame {
 // without triangles or flat along its up axis, and InputError for non-finite
 // coordinates (load_mesh rejects those already; this guards direct callers).
 BodyFrame find_body_frame(const Mesh& mesh, const LevelSetEngine& engine, const OrientationOptions& options = {});
+
+// `frame` turned half a turn about its up: forward and anatomical left reversed, the same
+// up, stature and origin (the mirror plane and the median depth do not depend on their
+// sign). For a facing read again from elsewhere (pipeline/extract: a smoothed scan).
+BodyFrame reversed_facing(BodyFrame frame);
 
 // The mesh with every position moved to canonical coordinates (same triangles, same
 // vertex order). Parallel.

@@ -86,6 +86,20 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
   // One adjacency for the smoothing, the labels and the five part graphs (smoothing moves
   // vertices, not edges; the canonical copy keeps them).
   const Csr adjacency = vertex_adjacency(body);
+  // Noise of a consumer sensor (0.3-0.5 % of stature) frays the feet's section until no
+  // foot reaches ahead of the shins, and the facing falls back on the shanks. A dense
+  // scan's smoothed copy (algo/scan_noise) is then oriented too, and where it shows the
+  // feet their facing is taken; the rest of the frame stays the surface's own.
+  if (r.frame.forward_uncertain()) {
+    Mesh smoothed = body;
+    if (smooth_scan_noise(smoothed, adjacency, r.frame.stature, opt.scan_noise)) {
+      const BodyFrame seen = find_body_frame(smoothed, engine, orientation);
+      if (seen.forward_source == "feet") {
+        if (seen.forward.dot(r.frame.forward) < 0) r.frame = reversed_facing(r.frame);
+        r.frame.forward_source = "feet, smoothed";
+      }
+    }
+  }
   SegmentationOptions seg_opt = opt.segmentation;
   JointOptions joint_opt = opt.joints;
   if (opt.hip_height) {

@@ -152,6 +152,20 @@ TEST(AxisRotations, AreTheTwentyFourProperOnes) {
     for (size_t j = i + 1; j < rots.size(); ++j) EXPECT_FALSE(rots[i].isApprox(rots[j]));
 }
 
+TEST(ReversedFacing, TurnsTheFrameHalfATurnAboutUp) {
+  const BodyFrame f = find_body_frame(*load(kModels[0]), tbb_engine());
+  const BodyFrame r = reversed_facing(f);
+  EXPECT_TRUE(r.forward.isApprox(-f.forward));
+  EXPECT_TRUE(r.left.isApprox(-f.left));
+  EXPECT_TRUE(r.left.isApprox(r.rotation.row(2).transpose().cross(r.forward)));  // still up x forward
+  EXPECT_NEAR(r.rotation.determinant(), 1.0f, 1e-5f);                            // still a rotation
+  const Vec3 p(0.3f, -0.2f, 0.9f);
+  const Vec3 c = f.to_canonical(p), q = r.to_canonical(p);
+  EXPECT_TRUE(q.isApprox(Vec3(-c.x(), -c.y(), c.z()), 1e-5f));  // same origin, same heights
+  EXPECT_EQ(r.stature, f.stature);
+  EXPECT_TRUE(reversed_facing(r).rotation.isApprox(f.rotation));
+}
+
 class Yaw : public ::testing::TestWithParam<std::tuple<int, float>> {};
 
 TEST_P(Yaw, ForwardWithinFiveDegrees) {

@@ -12,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <random>
 #include <span>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -599,6 +600,28 @@ TEST(Synthetic, DenseNoisyScansMeasureAsTheCleanBodies) {
     }
   }
   EXPECT_LE(noisy_sum / bodies, 0.0112) << "clean " << clean_sum / bodies;
+}
+
+TEST(Synthetic, HeavilyNoisyScanFacesTheWayItsSmoothedFeetPoint) {
+  // Noise of 0.5 % of the body's height along the normals (9 mm: a consumer depth sensor)
+  // frays the feet's section until no foot reaches ahead of the shins; the shanks' lean
+  // read this body backwards (20.8 % mean joint error). Its smoothed copy shows the feet.
+  GenOptions gen;
+  gen.target_triangles = 300000;
+  SyntheticBody body = generate_body(random_body_params(3), gen);
+  const float height = bounds(body.mesh).extent().maxCoeff();
+  std::vector<Vec3> normal(body.mesh.vertex_count(), Vec3::Zero());
+  for (const Tri& t : body.mesh.triangles) {
+    const Vec3& a = body.mesh.positions[t[0]];
+    const Vec3 n = (body.mesh.positions[t[1]] - a).cross(body.mesh.positions[t[2]] - a);
+    for (uint32_t v : t) normal[v] += n;
+  }
+  std::mt19937 rng(3);
+  std::normal_distribution<float> deviate(0.0f, 0.005f * height);
+  for (uint32_t v = 0; v < body.mesh.vertex_count(); ++v) body.mesh.positions[v] += deviate(rng) * normal[v].normalized();
+  const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+  EXPECT_EQ(r.frame.forward_source, "feet, smoothed");
+  EXPECT_LT(mean_joint_error(body, r), 0.015f);  // measured 0.78 %
 }
 
 TEST(Synthetic, CartoonOnBentKneesKeepsItsCrotch) {
