@@ -104,8 +104,7 @@ uint32_t separate_bodies(const Mesh& mesh, const Components& comps, const std::v
   const auto reaches = [&](size_t from, size_t to) {
     const Aabb near = grown(to);
     return std::any_of(part[from].positions.begin(), part[from].positions.end(), [&](const Vec3& p) {
-      return (p.array() >= near.lo.array()).all() && (p.array() <= near.hi.array()).all() &&
-             tree(to).nearest(p).distance <= gap;
+      return near.contains(p) && tree(to).nearest(p).distance <= gap;
     });
   };
   // Union-find over the pieces that touch.

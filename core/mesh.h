@@ -70,6 +70,7 @@ struct Aabb {
   Vec3 center() const { return 0.5f * (lo + hi); }
   // Closed boxes: touching counts.
   bool overlaps(const Aabb& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
+  bool contains(const Vec3& p) const { return (lo.array() <= p.array()).all() && (p.array() <= hi.array()).all(); }
 };
 
 struct Mesh {
