@@ -1,5 +1,6 @@
 #include "cli/batch.h"
 
+#include "cli/backend.h"
 #include "core/error.h"
 #include "pipeline/batch.h"
 
@@ -95,9 +96,7 @@ void run(const BatchArgs& a) {
   opt.outputs.debug = a.debug;
   opt.outputs.naming = a.names;
 
-  const Backend backend = a.backend == "tbb" ? Backend::Tbb : Backend::OpenCL;
-  const std::unique_ptr<LevelSetEngine> engine =
-      make_level_set_engine(backend, [&](const std::string& notice) { fmt::print(stderr, "bodyskel: {}\n", notice); });
+  const std::unique_ptr<LevelSetEngine> engine = make_engine(a.backend);
   ProgressPrinter printer(a.quiet);
   BatchSummary s;
   try {
@@ -137,7 +136,7 @@ void add_batch_command(CLI::App& app) {
                   "Estimated memory (MiB) of the files processed at once; larger files wait and run alone "
                   "(0 = half the physical memory)")
       ->capture_default_str();
-  cmd->add_option("--backend", args->backend, fmt::format("Level-set backend (opencl: queries under {} triangles on its TBB twin)", LevelSetEngineOptions{}.opencl_min_triangles))->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
+  add_backend_option(*cmd, args->backend);
   // --forward and --hip-height are per-model assists; `extract` has them.
   cmd->add_option("--up", args->up, "Up axis of every input (+y, -z, ...); default: detected per file");
   cmd->add_option("--planes", args->planes, "Horizontal slicing planes")->check(CLI::Range(20u, 2000u))->capture_default_str();

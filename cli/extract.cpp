@@ -1,5 +1,6 @@
 #include "cli/extract.h"
 
+#include "cli/backend.h"
 #include "cli/exit_code.h"
 #include "datasets_gen/synthetic_body.h"
 #include "io/mesh_io.h"
@@ -69,10 +70,8 @@ void run_extract(const ExtractArgs& a) {
   if (a.no_smoothing) opt.scan_noise.radius = 0;
   // The OpenCL engine's start (PoCL's libraries loaded, the device opened, the kernels
   // built or taken from the cache: ~0.1 s, one thread) overlaps the load.
-  const Backend backend = a.backend == "tbb" ? Backend::Tbb : Backend::OpenCL;
-  std::future<std::unique_ptr<LevelSetEngine>> engine_start = std::async(std::launch::async, [backend] {
-    return make_level_set_engine(backend, [](const std::string& notice) { fmt::print(stderr, "bodyskel: {}\n", notice); });
-  });
+  std::future<std::unique_ptr<LevelSetEngine>> engine_start =
+      std::async(std::launch::async, [backend = a.backend] { return make_engine(backend); });
   Mesh mesh;
   if (a.input.empty()) {
     // No input: a generated sample body, so a newcomer sees the whole job run.
@@ -114,7 +113,7 @@ void add_extract_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("extract", "Find the skeleton of one mesh (a generated sample body when no MESH is given)");
   cmd->add_option("mesh", args->input, "Input mesh: .obj .ply .stl .off .dae .gltf .glb");
   cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_option("--backend", args->backend, fmt::format("Level-set backend (opencl: queries under {} triangles on its TBB twin)", LevelSetEngineOptions{}.opencl_min_triangles))->check(CLI::IsMember({"opencl", "tbb"}))->capture_default_str();
+  add_backend_option(*cmd, args->backend);
   cmd->add_option("--up", args->up, "Up axis of the input (+y, -z, ...); default: detected");
   cmd->add_option("--forward", args->forward, "Facing direction of the input (+z, -x, ...); default: detected from the feet");
   cmd->add_option("--hip-height", args->hip_height,
