@@ -174,19 +174,29 @@ struct VerticalReading {
 // The crotch plane for legs a and b that join at plane `join`. A hole at the crotch tears
 // the sections through it into arcs that the gap closing may join across the hole (legs
 // already merged) or close on themselves (still apart): the hole hides which, and the
-// sweep joins the legs at the bottom of the torn planes, up to a hole's radius below the
-// crotch. The crotch is then read at the middle of the torn planes around the join (at
-// most `reach` planes either side; none below it where `thighs_below`, the sections up to
-// `join` read as two thighs). Without torn sections there, the join itself.
+// sweep joins the legs inside the torn planes, up to a hole's radius below the crotch.
+// Between parted thighs such a hole tears the sections on both sides of the join, and the
+// crotch is read at the top of the torn planes (at most `reach` planes above the join),
+// not at their middle: over the crotch the surface turns to the perineum, which runs front
+// to back nearly level, so a hole there reaches far down the inner thighs and hardly up.
+// Measured 2026-12-25 on 30 bodies (seeds 3-105, three poses) with a hole at the crotch,
+// against the same bodies' clean join plane: torn 1-2 planes below the join and 0-2 above,
+// the top of the torn planes 0 or 1 plane off in 28, their middle -0.5 to -1.5 (mean
+// -1.0). Torn sections above the join only are no hole at the crotch (the open edges of
+// clothes overlapping there: the top read the crotch 3-5 planes high) and leave the join.
+// Where `thighs_below` (the sections up to `join` read as two pressed thighs, so a hole
+// cannot show below it), the middle of the torn planes from the join up. Without torn
+// sections at the join, the join itself.
 uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t reach,
                             bool thighs_below) {
-  if (join == kNone || !run.family_torn(join, run.sweep.owner(a, join))) return join;
-  uint32_t lo = join, hi = join;
-  while (hi + 1 < run.spacing.count && hi - join < reach && run.family_torn(hi + 1, run.sweep.owner(a, hi + 1))) ++hi;
-  while (!thighs_below && lo > 0 && join - lo < reach &&
-         (run.family_torn(lo - 1, run.sweep.owner(a, lo - 1)) || run.family_torn(lo - 1, run.sweep.owner(b, lo - 1))))
-    --lo;
-  return (lo + hi + 1) / 2;
+  const auto torn = [&](uint32_t k) {
+    return run.family_torn(k, run.sweep.owner(a, k)) || run.family_torn(k, run.sweep.owner(b, k));
+  };
+  if (join == kNone || !torn(join)) return join;
+  uint32_t hi = join;
+  while (hi + 1 < run.spacing.count && hi - join < reach && torn(hi + 1)) ++hi;
+  if (thighs_below) return (join + hi + 1) / 2;
+  return join > 0 && torn(join - 1) ? hi : join;
 }
 
 // How far below the plane where an arm split off (fraction of stature) its piece below the

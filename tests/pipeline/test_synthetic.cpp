@@ -1575,24 +1575,31 @@ TEST(Synthetic, DebugOutputsHoldTheLabelsAndTheSliceProfile) {
 TEST(Synthetic, HipsAboveAHoleAtTheCrotch) {
   // Scan holes (crotch, armpits, a sole, the head top): the sections through the crotch
   // hole tear into arcs that the gap closing joins across the legs, and the sweep joined
-  // the legs up to the hole's radius low (hips 2-3 % of stature low). Measured
-  // 2026-12-13 over these six bodies: mean hip height error 1.26 % of stature (was 2.43 %;
-  // clean bodies 0.8 %, the generator putting its hips a little higher than MakeHuman).
+  // the legs up to the hole's radius low (hips 2-3 % of stature low). Read at the middle
+  // of the torn planes (2026-12-13), the hips over these six bodies were 1.26 % of stature
+  // off in height on average; read at their top (2026-12-25), 0.26 %, against 0.93 % for
+  // the same bodies without holes (whose clean join plane lies up to a plane over the
+  // crotch, the top of a hole's torn planes 0-1 plane over that).
   Artefacts holes;
   holes.holes = true;
-  double sum = 0;
-  int count = 0;
-  for_each_pose_body(
-      [&](Pose, uint64_t, const SyntheticBody& body, const ExtractResult& r) {
-        for (Joint j : {Joint::LeftHip, Joint::RightHip}) {
-          const Vec3 d = r.frame.to_canonical(r.joints[j]) - r.frame.to_canonical(body.joints[j]);
-          sum += std::abs(d.z()) / r.frame.stature;
-          ++count;
-        }
-      },
-      holes);
-  RecordProperty("mean_hip_height_error", std::to_string(sum / count));
-  EXPECT_LT(sum / count, 0.015);
+  const auto mean_hip_height_error = [](const Artefacts& artefacts) {
+    double sum = 0;
+    int count = 0;
+    for_each_pose_body(
+        [&](Pose, uint64_t, const SyntheticBody& body, const ExtractResult& r) {
+          for (Joint j : {Joint::LeftHip, Joint::RightHip}) {
+            const Vec3 d = r.frame.to_canonical(r.joints[j]) - r.frame.to_canonical(body.joints[j]);
+            sum += std::abs(d.z()) / r.frame.stature;
+            ++count;
+          }
+        },
+        artefacts);
+    return sum / count;
+  };
+  const double with_holes = mean_hip_height_error(holes), without = mean_hip_height_error({});
+  RecordProperty("mean_hip_height_error", std::to_string(with_holes));
+  RecordProperty("mean_hip_height_error_without_holes", std::to_string(without));
+  EXPECT_LT(with_holes, without + 0.002);
 }
 
 float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
