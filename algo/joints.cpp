@@ -45,6 +45,22 @@ struct Chain {
     }
     return best_s;
   }
+  // The chain point that lies `fraction` of the way from `root` to `end` along that line,
+  // the first one from node `from` toward the chain's root. Not the chain point nearest
+  // that fraction of the straight line: across a bent elbow or knee the straight line runs
+  // inside the bend, where the distance to the chain is nearly even over the whole bend
+  // and its nearest point slid by 2 nodes (1.5 % of stature) when the nodes moved by
+  // 0.2 %. The nearest point where the chain never passes it.
+  Vec3 crossing(const Vec3& root, const Vec3& end, float fraction, size_t from) const {
+    const Vec3 chord = end - root;
+    const float length2 = chord.squaredNorm();
+    if (length2 > 0)
+      for (size_t i = from; i + 1 < size(); ++i) {
+        const float a = (node(i) - root).dot(chord) / length2, b = (node(i + 1) - root).dot(chord) / length2;
+        if (a >= fraction && b < fraction) return node(i) + (a - fraction) / (a - b) * (node(i + 1) - node(i));
+      }
+    return at(arc_of(root + fraction * chord));
+  }
 };
 
 // A round ring: its points' distances from their centre vary by less than this fraction
@@ -197,10 +213,9 @@ LimbJoints arm_joints(const Chain& arm, const Segmentation& seg, int side, float
     const float a = bx + out * 0.04f * across * stature, b = bx + out * 0.2f * across * stature;
     j.root = chain_line(arm, std::min(a, b), std::max(a, b), 0).at(0, bx + out * opt.shoulder_outside_cut * stature);
   }
-  // Elbow at elbow_fraction of shoulder -> narrowest isoline, along the chain where it
-  // exists.
-  const Vec3 straight = j.root + opt.elbow_fraction * (arm.node(w) - j.root);
-  j.middle = arm.at(arm.arc_of(straight));
+  // Elbow where the chain passes elbow_fraction of the way from the shoulder to the
+  // narrowest isoline.
+  j.middle = arm.crossing(j.root, arm.node(w), opt.elbow_fraction, w);
   j.end = arm.at(0.5f * wrist_arc);
   return j;
 }
@@ -217,9 +232,8 @@ LimbJoints leg_joints(const Chain& leg, const Segmentation& seg, float sole, flo
   // Ankle: on the shank's axis at ankle height (malleoli at about 0.04-0.05 H).
   const Line shank = chain_line(leg, sole + 0.08f * stature, sole + 0.22f * stature);
   j.narrow = shank.at_height(sole + opt.ankle_height * stature);
-  // Knee: the chain at the middle height, which follows a bent knee.
-  const Vec3 straight = j.root + opt.knee_fraction * (j.narrow - j.root);
-  j.middle = leg.at(leg.arc_of(straight));
+  // Knee: where the chain, which follows a bent knee, passes knee_fraction of the way.
+  j.middle = leg.crossing(j.root, j.narrow, opt.knee_fraction, 0);
   j.end = leg.at(opt.foot_fraction * leg.arc_of(j.narrow));
   return j;
 }

@@ -836,6 +836,36 @@ TEST(Synthetic, HangingArmsShoulderSitsUnderTheTopOfTheShoulder) {
   EXPECT_LT(off / shoulders, 0.004);
 }
 
+TEST(Synthetic, BentElbowsAndKneesAreFoundInTheBend) {
+  // Elbows bent 30 degrees, knees 20. The elbow and the knee were the chain's points
+  // nearest to a fraction of the straight line from the shoulder to the wrist (the hip to
+  // the ankle), which runs inside the bend, where the chain is at a nearly even distance
+  // from it: 36 bodies (seeds 1-12, three poses) had their elbows 2.10 % of stature off on
+  // average, their knees 1.47 % (straight limbs: 1.16 and 0.83 %), these 12 1.87 and
+  // 1.29 %. Where the chain passes that fraction of the way instead (measured
+  // 2026-12-25): 1.13 and 0.98 %, these 12 0.95 and 0.95 %.
+  double elbows = 0, knees = 0;
+  int bodies = 0;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+    for (uint64_t seed : {1u, 2u, 3u, 4u}) {
+      BodyParams params = random_body_params(seed, {.pose = pose});
+      params.elbow_bend = 30.0f;
+      params.knee_bend = 20.0f;
+      GenOptions gen;
+      gen.target_triangles = 30000;
+      const SyntheticBody body = generate_body(params, gen);
+      const ExtractResult r = extract_skeleton(body.mesh, test::tbb_engine());
+      const auto off = [&](Joint j) { return (r.joints[j] - body.joints[j]).norm() / r.frame.stature; };
+      elbows += 0.5f * (off(Joint::LeftElbow) + off(Joint::RightElbow));
+      knees += 0.5f * (off(Joint::LeftKnee) + off(Joint::RightKnee));
+      ++bodies;
+    }
+  RecordProperty("mean_elbow_error", std::to_string(elbows / bodies));
+  RecordProperty("mean_knee_error", std::to_string(knees / bodies));
+  EXPECT_LT(elbows / bodies, 0.015);
+  EXPECT_LT(knees / bodies, 0.012);
+}
+
 TEST(Synthetic, WristLiesPastTheForearmsNarrowestIsoline) {
   // The forearm's narrowest isoline lies short of the wrist joint. With the wrist placed
   // 0.01 of stature past it (JointOptions::wrist_past_narrowest), these arms-down and
