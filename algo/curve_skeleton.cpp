@@ -81,10 +81,16 @@ std::vector<float> part_distances(const Mesh& mesh, const EdgeGraph& g, const st
   return dist;
 }
 
+// Calls f(a, b) for every segment of the piece, its closing one too.
+template <typename F>
+void for_each_segment(const Polyline& p, F f) {
+  for (size_t i = 0; i + 1 < p.points.size(); ++i) f(p.points[i], p.points[i + 1]);
+  if (p.closed && p.points.size() > 1) f(p.points.back(), p.points.front());
+}
+
 float piece_length(const Polyline& p) {
   float len = 0;
-  for (size_t i = 0; i + 1 < p.points.size(); ++i) len += (p.points[i + 1] - p.points[i]).norm();
-  if (p.closed && p.points.size() > 1) len += (p.points.front() - p.points.back()).norm();
+  for_each_segment(p, [&](const Vec3& a, const Vec3& b) { len += (b - a).norm(); });
   return len;
 }
 
@@ -104,28 +110,47 @@ constexpr float kArcShare = 0.25f;  // arcs of one cut ring are of a size; crumb
 // set's score as before, the README's archives the same or up to 0.07 % better.
 constexpr size_t kCrumbPoints = 8;
 
+// The node's centre and radius are moments of the pieces as curves, weighted by length,
+// not means over their points: an isoline crosses as many edges as the mesh has there,
+// and a densely meshed patch on one side of a limb pulled the point mean toward it (a
+// patch of 16 x the density over a hip moved the hips by 1-2 % of stature).
 SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, uint32_t pieces) {
   SkeletonNode node;
   node.distance = distance;
   node.pieces = pieces;
   node.closed = main.size() == 1 && main[0]->closed;
   Vec3d sum = Vec3d::Zero();
-  size_t n = 0;
+  double length = 0;
   for (const Polyline* piece : main) {
-    for (const Vec3& p : piece->points) sum += p.cast<double>();
-    n += piece->points.size();
+    for_each_segment(*piece, [&](const Vec3& a, const Vec3& b) {
+      const double l = (b - a).norm();
+      sum += 0.5 * l * (a + b).cast<double>();
+      length += l;
+    });
     node.perimeter += piece_length(*piece);
   }
-  node.position = (sum / static_cast<double>(n)).cast<float>();
+  // Pieces of one point each (length 0): their points' mean.
+  if (!(length > 0)) {
+    size_t n = 0;
+    for (const Polyline* piece : main) {
+      for (const Vec3& p : piece->points) sum += p.cast<double>();
+      n += piece->points.size();
+    }
+    node.position = (sum / static_cast<double>(std::max<size_t>(n, 1))).cast<float>();
+    return node;
+  }
+  node.position = (sum / length).cast<float>();
+  // |point - centre| over each segment, taken at its ends: their mean, and the mean of
+  // their squares, weighted by the segment's length.
   double s = 0, s2 = 0;
   for (const Polyline* piece : main)
-    for (const Vec3& p : piece->points) {
-      const double r = (p - node.position).norm();
-      s += r, s2 += r * r;
-    }
-  const double mean = s / static_cast<double>(n);
+    for_each_segment(*piece, [&](const Vec3& a, const Vec3& b) {
+      const double l = (b - a).norm(), ra = (a - node.position).norm(), rb = (b - node.position).norm();
+      s += 0.5 * l * (ra + rb), s2 += 0.5 * l * (ra * ra + rb * rb);
+    });
+  const double mean = s / length;
   node.radius_mean = static_cast<float>(mean);
-  node.radius_spread = static_cast<float>(std::sqrt(std::max(0.0, s2 / static_cast<double>(n) - mean * mean)));
+  node.radius_spread = static_cast<float>(std::sqrt(std::max(0.0, s2 / length - mean * mean)));
   return node;
 }
 

@@ -836,6 +836,35 @@ TEST(Synthetic, HangingArmsShoulderSitsUnderTheTopOfTheShoulder) {
   EXPECT_LT(off / shoulders, 0.004);
 }
 
+TEST(Synthetic, JointsStayWhereTheSurfaceIsMeshedFiner) {
+  // Uneven density alone: two balls of the surface split to 4 and 16 times the triangles,
+  // the new vertices on the old flat triangles, so the shape is the same. The skeleton's
+  // nodes were their isolines' point means, which a dense patch on one side of a limb
+  // pulls toward it: over these 12 bodies the joint that moved most moved 0.69 % of
+  // stature on average (30 bodies: 0.93 %, at most 3.79 %, a chest). As moments of the
+  // isolines' length (measured 2026-12-25): 0.35 % (30 bodies: 0.34 %, at most 1.36 %).
+  Artefacts dense;
+  dense.uneven_density = true;
+  double sum = 0;
+  int bodies = 0;
+  for (Pose pose : {Pose::T, Pose::A, Pose::Down})
+    for (uint64_t seed : {3u, 5u, 8u, 11u}) {
+      const BodyParams params = random_body_params(seed, {.pose = pose});
+      GenOptions gen;
+      gen.target_triangles = 30000;
+      const ExtractResult even = extract_skeleton(generate_body(params, gen).mesh, test::tbb_engine());
+      gen.artefacts = dense;
+      const ExtractResult uneven = extract_skeleton(generate_body(params, gen).mesh, test::tbb_engine());
+      float most = 0;
+      for (int j = 0; j < kJointCount; ++j)
+        most = std::max(most, (uneven.joints.position[j] - even.joints.position[j]).norm() / even.frame.stature);
+      sum += most;
+      ++bodies;
+    }
+  RecordProperty("mean_largest_joint_move", std::to_string(sum / bodies));
+  EXPECT_LT(sum / bodies, 0.005);
+}
+
 TEST(Synthetic, BentElbowsAndKneesAreFoundInTheBend) {
   // Elbows bent 30 degrees, knees 20. The elbow and the knee were the chain's points
   // nearest to a fraction of the straight line from the shoulder to the wrist (the hip to
