@@ -212,10 +212,15 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
 
   // Candidates: first the direction, the cell of normals (components rounded at 1/4, ~14
   // degrees) holding the most sampled area, and its area-weighted mean normal; then, over
-  // the triangles within max_angle_deg of that, the offset bins (four tolerances wide)
-  // holding the most area with their neighbours: two, since a platform's top and bottom
-  // face the same way and hold the same area. In two steps since a noisy floor's own
-  // normals scatter its offsets far from the origin.
+  // the triangles within max_angle_deg of that, the offset bins (two tolerances wide: a
+  // plane's own triangles lie within one of it) holding the most area with their
+  // neighbours: two, since a platform's top and bottom face the same way and hold the same
+  // area. Bins of four tolerances took the top of a turntable 2 % of the stature thick
+  // for its bottom's neighbour and never tried it (CesiumMan and q_adventurer on one stood
+  // on it, 3-14 % off); a platform under about three tolerances thick (1 cm under a body
+  // 1.8 m tall on a platform 1.2 m across) is still read as one plane with its bottom and
+  // not found. In two steps since a noisy floor's own normals scatter its offsets far from
+  // the origin.
   const Sample sample = sample_faces(mesh, opt.sample);
   auto direction_cell = [](const Vec3& normal) {
     uint32_t key = 0;
@@ -235,7 +240,7 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   const Vec3 normal = normal_sum.normalized();
   if (!normal.allFinite()) return std::nullopt;
   const float cos_limit = min_cos(opt);
-  const double bin_width = 4.0 * static_cast<double>(tolerance);
+  const double bin_width = 2.0 * static_cast<double>(tolerance);
   struct Bin {
     double area = 0, moment = 0;  // area, and area times offset
   };

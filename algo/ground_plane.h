@@ -21,10 +21,14 @@
 namespace bodyskel {
 
 struct GroundPlaneOptions {
-  // The plane's triangles hold at least this share of the mesh's area. Default 0.15: a
-  // floor patch 1 m across under a standing body holds ~30 % of the area; the flat soles
-  // of a body alone hold ~3 %. Above 1: never a ground plane.
-  float min_share = 0.15f;
+  // The plane's triangles hold at least this share of the mesh's area. Default 0.1: a
+  // floor patch 1 m across under a standing body holds ~30 % of the area, a pedestal box
+  // 0.4 of the stature across 12-16 % (the seven real models on one, measured
+  // 2026-12-25; 0.15 missed the skirted and the layered one, which stood upside down or
+  // faced backwards); the flat soles of a body alone hold 2-4 % (60 generated bodies),
+  // CesiumMan's 5.7 %, and the rest rises all round them (min_overhang). Above 1: never a
+  // ground plane.
+  float min_share = 0.1f;
   // ... and the rest reaching at least this many times farther off it on one side (the
   // body's) than on the other: a floor or a wall, or a platform's top with its box a
   // little way beneath, not a flat face through the body's middle. Default 3: a body

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +119,51 @@ TEST_F(RealModels, DressToTheFloorWithoutSolesOnAFloorStandsOnIt) {
   EXPECT_EQ(r.frame.up, intact.frame.up);
   EXPECT_EQ(r.frame.up_source, "floor");
   EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
+}
+
+TEST_F(RealModels, OnAPedestalOrATurntableTheJointsStay) {
+  // The models standing on a box, a piece of its own whose top touches the soles: a
+  // pedestal 0.4 of the stature across and 0.06 deep, a turntable 0.6 across and 0.02
+  // thick. Before 2026-12-25 the pedestal's top held under the least share of the area
+  // for a ground plane (15 %) on mh_female_skirt and q_adventurer, and the turntable's
+  // top was never tried on CesiumMan and q_adventurer: the box stayed as part of the
+  // body, and they stood upside down or faced backwards, or had their hips from
+  // proportions (3-42 % mean core error). Now the box goes (the ground plane and the piece
+  // beneath it) and every joint stays where it was without it.
+  struct Box {
+    float across, deep;
+  };
+  for (const std::string name : {"mh_female_skirt", "q_adventurer", "cesiumman"})
+    for (const Box box : {Box{0.4f, 0.06f}, Box{0.6f, 0.02f}}) {
+      SCOPED_TRACE(name + " on a box " + std::to_string(box.across) + " across");
+      const ExtractResult& intact = results_->at(name);
+      const Vec3 up = intact.frame.up.vector(), a = intact.frame.forward, b = up.cross(a);
+      Mesh mesh = meshes_->at(name);
+      float lowest = std::numeric_limits<float>::infinity();
+      Vec3 centre = Vec3::Zero();
+      for (const Vec3& p : mesh.positions) lowest = std::min(lowest, p.dot(up)), centre += p;
+      centre /= static_cast<float>(mesh.vertex_count());
+      const float H = intact.frame.stature, half = 0.5f * box.across * H;
+      // An axis-aligned box in the frame (up, a, b): its corners, as add_box builds them.
+      const Vec3 base = centre - centre.dot(up) * up + lowest * up;
+      const uint32_t first = mesh.vertex_count();
+      test::add_box(mesh, Vec3::Zero(), Vec3::Ones());
+      for (uint32_t v = first; v < mesh.vertex_count(); ++v) {
+        const Vec3 unit = mesh.positions[v];
+        mesh.positions[v] = base + (2 * unit.x() - 1) * half * a + (2 * unit.y() - 1) * half * b -
+                            (1 - unit.z()) * box.deep * H * up;
+      }
+      const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+      EXPECT_EQ(r.frame.up, intact.frame.up);
+      EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+        return w.find("platform under the feet") != std::string::npos;
+      }));
+      float sum = 0;
+      for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - intact.joints.position[j]).norm();
+      RecordProperty("mean_joint_move_" + name + "_" + std::to_string(static_cast<int>(100 * box.across)),
+                     std::to_string(sum / kJointCount / H));
+      EXPECT_LT(sum / kJointCount, 0.01f * H);
+    }
 }
 
 TEST_F(RealModels, WristsAtTheNeckPastThePalm) {

@@ -131,6 +131,31 @@ TEST(Specks, PlatformBeneathTheGroundGoesWithIt) {
   EXPECT_EQ(p.mesh.triangle_count(), 10u);
 }
 
+TEST(Specks, ThinOrSmallPlatformsGoToo) {
+  // A round body 1.8 m tall (a tube 0.3 m across) on a platform. A turntable 1.2 m across
+  // and 1.5 cm thick: its top and bottom lay within two offset bins of four tolerances of
+  // each other, and the bottom, tried first and refused (the box's sides rise from it all
+  // round), kept the top from being tried. A pedestal 0.56 m across and 10 cm deep, whose
+  // top holds 12 % of the area: under the old least share of 15 %.
+  struct Platform {
+    float half, thick;
+  };
+  for (const Platform& platform : {Platform{0.6f, 0.015f}, Platform{0.28f, 0.1f}}) {
+    SCOPED_TRACE(platform.thick);
+    Mesh m;
+    add_grid(m, 16, [](float u, float v) {
+      const float a = 2 * static_cast<float>(M_PI) * u;
+      return Vec3(0.15f * std::cos(a), 0.15f * std::sin(a), 1.8f * v);
+    });
+    const uint32_t body = m.vertex_count();
+    add_box(m, Vec3(-platform.half, -platform.half, -platform.thick), Vec3(platform.half, platform.half, 0));
+    const BodyPieces p = drop_specks(m);
+    EXPECT_EQ(p.ground_triangles, 2u);  // the platform's top
+    EXPECT_EQ(p.dropped_beneath, 1u);
+    EXPECT_EQ(p.mesh.vertex_count(), body);
+  }
+}
+
 TEST(Specks, OnlySheetsMeansNoneIsDropped) {
   // A flat input is not a body, but that is for the later stages to say.
   Mesh m;
