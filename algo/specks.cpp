@@ -12,8 +12,10 @@ namespace bodyskel {
 
 namespace {
 
-// Per piece: whether its vertices lie in a plane, within flat_ratio (SpeckOptions).
-std::vector<uint8_t> flat_pieces(const Mesh& mesh, const Components& comps, float flat_ratio) {
+// A piece's shape by the spread of its vertices (SpeckOptions::rod_ratio, flat_ratio).
+enum class Shape : uint8_t { Solid, Sheet, Rod };
+
+std::vector<Shape> piece_shapes(const Mesh& mesh, const Components& comps, const SpeckOptions& opt) {
   std::vector<Eigen::Vector3d> sum(comps.count, Eigen::Vector3d::Zero());
   std::vector<Eigen::Matrix3d> outer(comps.count, Eigen::Matrix3d::Zero());
   std::vector<double> count(comps.count, 0.0);
@@ -24,7 +26,7 @@ std::vector<uint8_t> flat_pieces(const Mesh& mesh, const Components& comps, floa
     outer[c] += p * p.transpose();
     count[c] += 1.0;
   }
-  std::vector<uint8_t> flat(comps.count, 0);
+  std::vector<Shape> shape(comps.count, Shape::Solid);
   for (uint32_t c = 0; c < comps.count; ++c) {
     if (count[c] < 3) continue;  // a point or an edge: a speck by size if anything
     const Eigen::Vector3d mean = sum[c] / count[c];
@@ -33,9 +35,14 @@ std::vector<uint8_t> flat_pieces(const Mesh& mesh, const Components& comps, floa
                                        .eigenvalues()
                                        .cwiseMax(0.0)
                                        .cwiseSqrt();  // ascending
-    flat[c] = spread[2] > 0 && spread[0] < static_cast<double>(flat_ratio) * spread[2];
+    if (!(spread[2] > 0)) continue;
+    // A rod first: a pole thin enough is flat across as well.
+    if (spread[1] < static_cast<double>(opt.rod_ratio) * spread[2])
+      shape[c] = Shape::Rod;
+    else if (spread[0] < static_cast<double>(opt.flat_ratio) * spread[2])
+      shape[c] = Shape::Sheet;
   }
-  return flat;
+  return shape;
 }
 
 // The mesh without the ground plane's triangles and the vertices only they used; for each
@@ -155,14 +162,17 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
   if (comps.count == 0) return out;
   std::vector<Aabb> box(comps.count);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) box[comps.vertex_component[v]].extend(mesh.positions[v]);
-  std::vector<uint8_t> sheet = flat_pieces(mesh, comps, opt.flat_ratio);
-  if (std::all_of(sheet.begin(), sheet.end(), [](uint8_t s) { return s != 0; })) std::fill(sheet.begin(), sheet.end(), 0);
+  std::vector<Shape> shape = piece_shapes(mesh, comps, opt);
+  if (std::none_of(shape.begin(), shape.end(), [](Shape s) { return s == Shape::Solid; }))
+    std::fill(shape.begin(), shape.end(), Shape::Solid);
+  std::vector<uint8_t> sheet(comps.count), rod(comps.count);
+  for (uint32_t c = 0; c < comps.count; ++c) sheet[c] = shape[c] == Shape::Sheet, rod[c] = shape[c] == Shape::Rod;
   // Pieces wholly on or beneath the ground plane (a platform's box) go with it.
   std::vector<uint8_t> beneath(comps.count, ground ? 1 : 0);
   if (ground)
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
       if (!ground->beneath_or_on(mesh.positions[v])) beneath[comps.vertex_component[v]] = 0;
-  auto excluded = [&](uint32_t c) { return sheet[c] || beneath[c]; };
+  auto excluded = [&](uint32_t c) { return sheet[c] || rod[c] || beneath[c]; };
   uint32_t largest = UINT32_MAX;
   for (uint32_t c = 0; c < comps.count; ++c)
     if (!excluded(c) && (largest == UINT32_MAX || box[c].diagonal() > box[largest].diagonal())) largest = c;
@@ -179,19 +189,21 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
         in_body[c] = grew = true;
       }
   }
-  // Dropped for being flat (counted as sheets) or beneath the ground only where their
-  // size would keep them.
+  // Dropped for being flat (counted as sheets), slender (rods) or beneath the ground only
+  // where their size would keep them.
   std::vector<uint8_t> keep(comps.count);
   for (uint32_t c = 0; c < comps.count; ++c) {
     const bool large = box[c].diagonal() >= opt.relative_size * body.diagonal();
     keep[c] = large && !excluded(c);
     beneath[c] = large && beneath[c];
     sheet[c] = large && sheet[c] && !beneath[c];
+    rod[c] = large && rod[c] && !beneath[c];
   }
   out.separate_bodies = separate_bodies(mesh, comps, box, keep, largest, opt);
   out.dropped_pieces = static_cast<uint32_t>(std::count(keep.begin(), keep.end(), 0));
   if (!out.dropped_any()) return out;
   out.dropped_sheets = static_cast<uint32_t>(std::count(sheet.begin(), sheet.end(), 1));
+  out.dropped_rods = static_cast<uint32_t>(std::count(rod.begin(), rod.end(), 1));
   out.dropped_beneath = static_cast<uint32_t>(std::count(beneath.begin(), beneath.end(), 1));
   out.mesh.meta = mesh.meta;
   std::vector<uint32_t> index(mesh.vertex_count(), UINT32_MAX);
@@ -200,6 +212,7 @@ BodyPieces drop_specks(const Mesh& input, const SpeckOptions& opt) {
     if (!keep[c]) {
       ++out.dropped_vertices;
       out.dropped_sheet_vertices += sheet[c];
+      out.dropped_rod_vertices += rod[c];
       out.dropped_beneath_vertices += beneath[c];
       continue;
     }

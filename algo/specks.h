@@ -1,9 +1,11 @@
-// Specks, sheets and the ground: what is not the body. Taken out before orientation and
-// segmentation, since a speck below the feet or above the head would change the stature,
-// and one near the floor would pass for a foot; a flat sheet (the floor or a wall a scan
-// kept, a backdrop, a card of hair) can be larger than the body and would be taken for
-// it, or tilt the up axis; so can a floor fused to the soles or a platform under the feet
-// (algo/ground_plane: the plane's triangles and the pieces wholly beneath it go first).
+// Specks, sheets, rods and the ground: what is not the body. Taken out before orientation
+// and segmentation, since a speck below the feet or above the head would change the
+// stature, and one near the floor would pass for a foot; a flat sheet (the floor or a wall
+// a scan kept, a backdrop, a card of hair) can be larger than the body and would be taken
+// for it, or tilt the up axis; so can a floor fused to the soles or a platform under the
+// feet (algo/ground_plane: the plane's triangles and the pieces wholly beneath it go
+// first); a rod (a staff beside the body) can be longer than the body, or than a second
+// body's least size.
 #pragma once
 
 #include "algo/ground_plane.h"
@@ -25,9 +27,19 @@ struct SpeckOptions {
   // A piece whose vertices spread less than this fraction across their plane of best fit
   // as along it (the square roots of the smallest and the largest eigenvalue of their
   // covariance) is a flat sheet: never the body, whatever its size, unless every piece is
-  // one. Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
+  // a sheet or a rod (below). Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
   // flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's shell more.
   float flat_ratio = 0.02f;
+  // A piece whose vertices spread less than this fraction across as along it (the square
+  // roots of the middle and the largest eigenvalue) is a rod: a staff, a pole or a spear
+  // modelled apart from the body, never the body nor a second body, unless every piece is
+  // a sheet or a rod. Default 0.06: a staff 3 cm thick and 1.6 m long spreads ~0.03 (a
+  // tube's 2.45 x its radius over its length); the most slender pieces a body is made of,
+  // a braid, a sleeve or a finger's shell, are tubes of about 0.15 or more. Measured
+  // 2026-12-25: a pole 2 % of the stature thick and 0.9 long beside each of the seven real
+  // models was taken for a second body and the file refused; no piece of 170 generated
+  // bodies (shells, hair, specks) is a rod.
+  float rod_ratio = 0.06f;
   // A second body: two people scanned side by side, or the body beside an object nearly as
   // large (a chair, a mannequin). The kept pieces are grouped by touch (some vertex of one
   // within separate_gap times the largest piece's diagonal of the other's surface, either
@@ -56,6 +68,8 @@ struct BodyPieces {
   uint32_t dropped_vertices = 0;  // theirs
   uint32_t dropped_sheets = 0;    // of dropped_pieces, the flat sheets
   uint32_t dropped_sheet_vertices = 0;
+  uint32_t dropped_rods = 0;      // of dropped_pieces, the rods (SpeckOptions::rod_ratio)
+  uint32_t dropped_rod_vertices = 0;
   uint32_t dropped_beneath = 0;   // of dropped_pieces, those wholly beneath the ground plane
   uint32_t dropped_beneath_vertices = 0;
   uint32_t separate_bodies = 0;   // groups of kept pieces of a body's size apart from the

@@ -73,10 +73,15 @@ ExtractResult extract_skeleton(const Mesh& mesh, const LevelSetEngine& engine, c
     r.warnings.push_back(std::to_string(pieces.dropped_sheets) + " flat sheet(s) (" +
                          std::to_string(pieces.dropped_sheet_vertices) +
                          " vertices: a floor, a wall or a card) ignored as not the body");
-  if (const uint32_t specks = pieces.dropped_pieces - pieces.dropped_sheets - pieces.dropped_beneath)
+  if (pieces.dropped_rods)
+    r.warnings.push_back(std::to_string(pieces.dropped_rods) + " slender piece(s) (" +
+                         std::to_string(pieces.dropped_rod_vertices) +
+                         " vertices: a staff, a pole or a blade apart from the body) ignored as not the body");
+  if (const uint32_t specks =
+          pieces.dropped_pieces - pieces.dropped_sheets - pieces.dropped_rods - pieces.dropped_beneath)
     r.warnings.push_back(std::to_string(specks) + " small floating piece(s) (" +
                          std::to_string(pieces.dropped_vertices - pieces.dropped_sheet_vertices -
-                                        pieces.dropped_beneath_vertices) +
+                                        pieces.dropped_rod_vertices - pieces.dropped_beneath_vertices) +
                          " vertices) ignored as specks");
   OrientationOptions orientation = opt.orientation;
   if (!orientation.floor_normal) orientation.floor_normal = pieces.ground_normal;

@@ -6,6 +6,7 @@
 #include "core/mesh.h"
 #include "datasets_gen/marching_cubes.h"
 #include "io/mesh_io.h"
+#include "pipeline/extract.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +25,12 @@ inline const std::vector<std::string>& real_models() {
 inline std::string real_dir() { return std::string(BODYSKEL_SHARED_DIR) + "/datasets/real"; }
 
 inline Mesh load_real(const std::string& name) { return load_mesh(real_dir() + "/" + name + "/mesh.obj"); }
+
+// Whether one of the result's warnings holds `text`.
+inline bool warned(const ExtractResult& r, const std::string& text) {
+  return std::any_of(r.warnings.begin(), r.warnings.end(),
+                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
 
 inline const LevelSetEngine& tbb_engine() {
   static const std::unique_ptr<LevelSetEngine> e = make_tbb_level_sets();

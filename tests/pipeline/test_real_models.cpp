@@ -121,6 +121,44 @@ TEST_F(RealModels, DressToTheFloorWithoutSolesOnAFloorStandsOnIt) {
   EXPECT_EQ(r.segmentation.crotch_source, "inner shell");
 }
 
+// A box added to `mesh` as a piece of its own, spanning [lo, hi] in the frame of the
+// intact result (x forward, y the body's left, z up) about `origin`.
+void add_frame_box(Mesh& mesh, const ExtractResult& intact, const Vec3& origin, const Vec3& lo, const Vec3& hi) {
+  const Vec3 up = intact.frame.up.vector(), forward = intact.frame.forward, left = up.cross(forward);
+  const uint32_t first = mesh.vertex_count();
+  test::add_box(mesh, lo, hi);
+  for (uint32_t v = first; v < mesh.vertex_count(); ++v) {
+    const Vec3 q = mesh.positions[v];
+    mesh.positions[v] = origin + q.x() * forward + q.y() * left + q.z() * up;
+  }
+}
+
+// The mean distance of the joints of `r` from those of `intact`, over the stature.
+float mean_joint_move(const ExtractResult& r, const ExtractResult& intact) {
+  float sum = 0;
+  for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - intact.joints.position[j]).norm();
+  return sum / kJointCount / intact.frame.stature;
+}
+
+using test::warned;
+
+// Where the model's soles are, below its vertices' mean, and how far its surface reaches
+// to its left.
+struct Footing {
+  Vec3 base;
+  float left_reach;
+};
+Footing footing(const Mesh& mesh, const ExtractResult& intact) {
+  const Vec3 up = intact.frame.up.vector(), left = up.cross(intact.frame.forward);
+  float lowest = std::numeric_limits<float>::infinity(), reach = -lowest;
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : mesh.positions) lowest = std::min(lowest, p.dot(up)), centre += p;
+  centre /= static_cast<float>(mesh.vertex_count());
+  const Vec3 base = centre + (lowest - centre.dot(up)) * up;
+  for (const Vec3& p : mesh.positions) reach = std::max(reach, (p - base).dot(left));
+  return {base, reach};
+}
+
 TEST_F(RealModels, OnAPedestalOrATurntableTheJointsStay) {
   // The models standing on a box, a piece of its own whose top touches the soles: a
   // pedestal 0.4 of the stature across and 0.06 deep, a turntable 0.6 across and 0.02
@@ -129,7 +167,8 @@ TEST_F(RealModels, OnAPedestalOrATurntableTheJointsStay) {
   // top was never tried on CesiumMan and q_adventurer: the box stayed as part of the
   // body, and they stood upside down or faced backwards, or had their hips from
   // proportions (3-42 % mean core error). Now the box goes (the ground plane and the piece
-  // beneath it) and every joint stays where it was without it.
+  // beneath it) and every joint stays where it was without it (0.04-0.14 % of the stature
+  // on average).
   struct Box {
     float across, deep;
   };
@@ -137,33 +176,33 @@ TEST_F(RealModels, OnAPedestalOrATurntableTheJointsStay) {
     for (const Box box : {Box{0.4f, 0.06f}, Box{0.6f, 0.02f}}) {
       SCOPED_TRACE(name + " on a box " + std::to_string(box.across) + " across");
       const ExtractResult& intact = results_->at(name);
-      const Vec3 up = intact.frame.up.vector(), a = intact.frame.forward, b = up.cross(a);
       Mesh mesh = meshes_->at(name);
-      float lowest = std::numeric_limits<float>::infinity();
-      Vec3 centre = Vec3::Zero();
-      for (const Vec3& p : mesh.positions) lowest = std::min(lowest, p.dot(up)), centre += p;
-      centre /= static_cast<float>(mesh.vertex_count());
       const float H = intact.frame.stature, half = 0.5f * box.across * H;
-      // An axis-aligned box in the frame (up, a, b): its corners, as add_box builds them.
-      const Vec3 base = centre - centre.dot(up) * up + lowest * up;
-      const uint32_t first = mesh.vertex_count();
-      test::add_box(mesh, Vec3::Zero(), Vec3::Ones());
-      for (uint32_t v = first; v < mesh.vertex_count(); ++v) {
-        const Vec3 unit = mesh.positions[v];
-        mesh.positions[v] = base + (2 * unit.x() - 1) * half * a + (2 * unit.y() - 1) * half * b -
-                            (1 - unit.z()) * box.deep * H * up;
-      }
+      add_frame_box(mesh, intact, footing(mesh, intact).base, Vec3(-half, -half, -box.deep * H), Vec3(half, half, 0));
       const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
       EXPECT_EQ(r.frame.up, intact.frame.up);
-      EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
-        return w.find("platform under the feet") != std::string::npos;
-      }));
-      float sum = 0;
-      for (int j = 0; j < kJointCount; ++j) sum += (r.joints.position[j] - intact.joints.position[j]).norm();
-      RecordProperty("mean_joint_move_" + name + "_" + std::to_string(static_cast<int>(100 * box.across)),
-                     std::to_string(sum / kJointCount / H));
-      EXPECT_LT(sum / kJointCount, 0.01f * H);
+      EXPECT_TRUE(warned(r, "platform under the feet"));
+      EXPECT_LT(mean_joint_move(r, intact), 0.01f);
     }
+}
+
+TEST_F(RealModels, AStaffBesideTheBodyIsNoSecondBody) {
+  // A pole 0.02 of the stature thick and 0.9 tall standing 0.08 to the left of each
+  // model, a piece of its own: longer than a second body's least size (0.6 of the body's
+  // box diagonal), so every file was refused as two bodies (2026-12-25). It is a rod now
+  // (SpeckOptions::rod_ratio), dropped, and the joints stay.
+  for (const std::string& name : test::real_models()) {
+    SCOPED_TRACE(name);
+    const ExtractResult& intact = results_->at(name);
+    Mesh mesh = meshes_->at(name);
+    const float H = intact.frame.stature;
+    const Footing at = footing(mesh, intact);
+    const float y = at.left_reach + 0.08f * H;
+    add_frame_box(mesh, intact, at.base, Vec3(-0.01f * H, y, 0), Vec3(0.01f * H, y + 0.02f * H, 0.9f * H));
+    const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+    EXPECT_TRUE(warned(r, "slender piece"));
+    EXPECT_LT(mean_joint_move(r, intact), 0.005f);
+  }
 }
 
 TEST_F(RealModels, WristsAtTheNeckPastThePalm) {
@@ -230,9 +269,7 @@ TEST_F(RealModels, BonesStayInsideTheBody) {
     EXPECT_EQ(outside, r.bones_outside) << name;
     EXPECT_EQ(outside, 0) << name;
     if (outside > 0) {
-      const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(),
-                                      [](const std::string& w) { return w.find("leave the body") != std::string::npos; });
-      EXPECT_TRUE(warned) << name;
+      EXPECT_TRUE(warned(r, "leave the body")) << name;
     }
   }
 }

@@ -188,10 +188,7 @@ void expect_same_joints(const ExtractResult& r, const ExtractResult& reference, 
         << joint_name(static_cast<Joint>(j));
 }
 
-bool warned(const ExtractResult& r, const std::string& what) {
-  return std::any_of(r.warnings.begin(), r.warnings.end(),
-                     [&](const std::string& w) { return w.find(what) != std::string::npos; });
-}
+using test::warned;
 
 TEST(Synthetic, FloorAndWallLargerThanTheBodyAreIgnored) {
   // A separate floor 2 cm under the soles and a wall behind, each larger than the body: by

@@ -156,6 +156,30 @@ TEST(Specks, ThinOrSmallPlatformsGoToo) {
   }
 }
 
+TEST(Specks, RodsAreNeverTheBody) {
+  // A pole 3 cm thick and 2.2 m tall 0.3 m beside a 1.8 m body: the largest piece by its
+  // box, so the body would be a second body beside it; it is a rod and goes. A rod that
+  // is the only piece stays (that is for the later stages to refuse).
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  add_box(m, Vec3(0.7f, 0, 0), Vec3(0.73f, 0.03f, 2.2f));
+  const BodyPieces p = drop_specks(m);
+  EXPECT_EQ(p.separate_bodies, 0u);
+  EXPECT_EQ(p.dropped_pieces, 1u);
+  EXPECT_EQ(p.dropped_rods, 1u);
+  EXPECT_EQ(p.dropped_rod_vertices, 8u);
+  EXPECT_EQ(p.dropped_sheets, 0u);
+  ASSERT_EQ(p.mesh.vertex_count(), 8u);
+  for (uint32_t v = 0; v < 8; ++v) EXPECT_EQ(p.input_vertex[v], v);
+  SpeckOptions no_rods;
+  no_rods.rod_ratio = 0;
+  no_rods.flat_ratio = 0;  // a box's 8 corners spread too little across to stay solid
+  EXPECT_EQ(drop_specks(m, no_rods).separate_bodies, 1u);
+  Mesh pole;
+  add_box(pole, Vec3(0.7f, 0, 0), Vec3(0.73f, 0.03f, 2.2f));
+  EXPECT_EQ(drop_specks(pole).dropped_pieces, 0u);
+}
+
 TEST(Specks, OnlySheetsMeansNoneIsDropped) {
   // A flat input is not a body, but that is for the later stages to say.
   Mesh m;
