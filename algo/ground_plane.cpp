@@ -219,8 +219,9 @@ std::optional<GroundPlane> find_ground_plane(const Mesh& mesh, const GroundPlane
   // for its bottom's neighbour and never tried it (CesiumMan and q_adventurer on one stood
   // on it, 3-14 % off); a platform under about three tolerances thick (1 cm under a body
   // 1.8 m tall on a platform 1.2 m across) is still read as one plane with its bottom and
-  // not found. In two steps since a noisy floor's own normals scatter its offsets far from
-  // the origin.
+  // not found, but apart from the body it is a flat sheet (algo/specks) and goes anyway.
+  // In two steps since a noisy floor's own normals scatter its offsets far from the
+  // origin.
   const Sample sample = sample_faces(mesh, opt.sample);
   auto direction_cell = [](const Vec3& normal) {
     uint32_t key = 0;
