@@ -953,7 +953,8 @@ TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderEachArtefact) {
 TEST(Synthetic, LabelsAgreeWithTheGeneratorUnderArtefacts) {
   // Every artefact at once but duplicated vertices (triangle soup: the loader welds it, and
   // these bodies skip the loader). Measured 2026-12-13: on these six 96.3-98.3 % (mean
-  // 97.4 %); over 12 bodies (seeds 3, 5, 8, 11) mean 97.5 %, the lowest 94.6 %. What is
+  // 97.4 %); over 12 bodies (seeds 3, 5, 8, 11) mean 97.5 %, the lowest 94.6 %; on
+  // 2026-12-25 (session 21) these six 95.5-98.8 % (mean 97.3 %). What is
   // left follows joint conventions (our hips, as high over the crotch as MakeHuman's rigs
   // put them, sit 1.1-1.3 % of stature below the generator's) and dense patches over a
   // hip, which multiply a band of disagreement by their vertex count (by area the lowest
