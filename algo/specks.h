@@ -27,8 +27,9 @@ struct SpeckOptions {
   // A piece whose vertices spread less than this fraction across their plane of best fit
   // as along it (the square roots of the smallest and the largest eigenvalue of their
   // covariance) is a flat sheet: never the body, whatever its size, unless every piece is
-  // a sheet or a rod (below). Default 0.02: a floor of 3 m scanned with 1 cm of noise spreads ~0.005; the
-  // flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's shell more.
+  // a sheet or a rod (below). Default 0.02: a floor of 3 m scanned with 1 cm of noise
+  // spreads ~0.005; the flattest part of a body, a hand, ~0.15, a skirt's or a sleeve's
+  // shell more.
   float flat_ratio = 0.02f;
   // A piece whose vertices spread less than this fraction across as along it (the square
   // roots of the middle and the largest eigenvalue) is a rod: a staff, a pole or a spear
