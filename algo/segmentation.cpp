@@ -182,11 +182,12 @@ struct VerticalReading {
 // Measured 2026-12-25 on 30 bodies (seeds 3-105, three poses) with a hole at the crotch,
 // against the same bodies' clean join plane: torn 1-2 planes below the join and 0-2 above,
 // the top of the torn planes 0 or 1 plane off in 28, their middle -0.5 to -1.5 (mean
-// -1.0). Torn sections above the join only are no hole at the crotch (the open edges of
-// clothes overlapping there: the top read the crotch 3-5 planes high) and leave the join.
-// Where `thighs_below` (the sections up to `join` read as two pressed thighs, so a hole
-// cannot show below it), the middle of the torn planes from the join up. Without torn
-// sections at the join, the join itself.
+// -1.0). Where the sections are torn from the join up only, the middle of those planes:
+// over pressed thighs (`thighs_below`: the sections up to `join` read as two thighs, so a
+// hole cannot show below it), under the open edges of clothes overlapping there (their
+// top read the crotch 3-5 planes high), or in a hole whose bottom the sweep joined the
+// legs at (q_adventurer with a hole cut at its crotch: the join put its hips 6 % of the
+// diagonal low, the middle 3 %). Without torn sections at the join, the join itself.
 uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_t join, uint32_t reach,
                             bool thighs_below) {
   const auto torn = [&](uint32_t k) {
@@ -195,8 +196,8 @@ uint32_t crotch_within_hole(const SweepRun& run, uint32_t a, uint32_t b, uint32_
   if (join == kNone || !torn(join)) return join;
   uint32_t hi = join;
   while (hi + 1 < run.spacing.count && hi - join < reach && torn(hi + 1)) ++hi;
-  if (thighs_below) return (join + hi + 1) / 2;
-  return join > 0 && torn(join - 1) ? hi : join;
+  if (!thighs_below && join > 0 && torn(join - 1)) return hi;
+  return (join + hi + 1) / 2;
 }
 
 // How far below the plane where an arm split off (fraction of stature) its piece below the

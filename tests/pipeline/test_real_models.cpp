@@ -205,6 +205,50 @@ TEST_F(RealModels, AStaffBesideTheBodyIsNoSecondBody) {
   }
 }
 
+TEST_F(RealModels, AHoleAtTheCrotchKeepsTheHips) {
+  // A hole cut round the lowest surface point under the pelvis (faces with a corner within
+  // 2.5 or 4 % of the stature of it), as a scanner leaves between the thighs. Measured
+  // 2026-12-25 on these five (the models of 27k-28k faces and q_adventurer's 6.8k): the
+  // hips and the pelvis moved 2.1 % of the stature from where they were without the hole
+  // on average, the most 4.6 %, with the crotch at the middle of the torn planes; 1.2 %,
+  // the most 3.6 %, now. (With the join where the planes are torn from the join up only,
+  // q_adventurer's hips went 6 % of the diagonal low.) On the coarser two, ninja's 904
+  // faces and CesiumMan's 4.7k, the faces such a hole takes span most of the crotch, and
+  // either rule puts their hips 10-12 % of the stature off: not solved.
+  double sum = 0;
+  int count = 0;
+  for (const std::string name : {"mh_child", "mh_female", "mh_female_skirt", "mh_male", "q_adventurer"})
+    for (const float radius : {0.025f, 0.04f}) {
+      SCOPED_TRACE(name + " hole " + std::to_string(radius));
+      const ExtractResult& intact = results_->at(name);
+      const Mesh& whole = meshes_->at(name);
+      const Vec3 up = intact.frame.up.vector(), pelvis = intact.joints[Joint::Pelvis];
+      const float H = intact.frame.stature, hip = intact.joints[Joint::LeftHip].dot(up);
+      std::optional<Vec3> crotch;
+      for (const Vec3& p : whole.positions) {
+        const Vec3 d = p - pelvis;
+        const float height = p.dot(up);
+        if ((d - d.dot(up) * up).norm() < 0.03f * H && height > hip - 0.1f * H && height < pelvis.dot(up) &&
+            (!crotch || height < crotch->dot(up)))
+          crotch = p;
+      }
+      ASSERT_TRUE(crotch.has_value());
+      Mesh mesh = whole;
+      std::erase_if(mesh.triangles, [&](const Tri& t) {
+        return std::any_of(t.begin(), t.end(),
+                           [&](uint32_t v) { return (whole.positions[v] - *crotch).norm() < radius * H; });
+      });
+      const ExtractResult r = extract_skeleton(mesh, test::tbb_engine());
+      for (Joint j : {Joint::LeftHip, Joint::RightHip, Joint::Pelvis}) {
+        const float moved = (r.joints[j] - intact.joints[j]).norm() / H;
+        EXPECT_LT(moved, 0.05f) << joint_name(j);
+        sum += moved, ++count;
+      }
+    }
+  RecordProperty("mean_move", std::to_string(sum / count));
+  EXPECT_LT(sum / count, 0.015);
+}
+
 TEST_F(RealModels, WristsAtTheNeckPastThePalm) {
   // The wrist is the narrowest isoline relative to the widest between it and the finger
   // tips. The plain narrowest put CesiumMan's at its palm, where the isolines still grow
