@@ -13,9 +13,16 @@ namespace {
 using test::add_box;
 using test::add_grid;
 
-TEST(Specks, CrumbsGoAndTheVertexMapLeadsBack) {
+// A mesh holding the body the tests stand beside things: a box 0.4 x 0.3 x 1.8 m (its
+// diagonal ~1.87) from the origin.
+Mesh body_box() {
   Mesh m;
-  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));       // body, diagonal ~1.87
+  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  return m;
+}
+
+TEST(Specks, CrumbsGoAndTheVertexMapLeadsBack) {
+  Mesh m = body_box();
   add_box(m, Vec3(1, 1, 1), Vec3(1.02f, 1.02f, 1.02f));     // crumb far away
   add_box(m, Vec3(0.4f, 0, 1), Vec3(0.5f, 0.1f, 1.1f));     // hand-sized (diag 0.17): kept
   const BodyPieces p = drop_specks(m);
@@ -114,8 +121,7 @@ TEST(Specks, ASecondBodyApartIsCountedTouchingShellsAreNot) {
 TEST(Specks, PlatformBeneathTheGroundGoesWithIt) {
   // A body standing on a box 1.2 m across and 0.15 m deep: the box's top is the ground
   // plane (with the body's bottom face on it), the rest of the box lies wholly beneath.
-  Mesh m;
-  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  Mesh m = body_box();
   add_box(m, Vec3(-0.4f, -0.45f, -0.15f), Vec3(0.8f, 0.75f, 0));
   const BodyPieces p = drop_specks(m);
   EXPECT_EQ(p.ground_triangles, 4u);  // the platform's top and the body's bottom face
@@ -160,15 +166,14 @@ TEST(Specks, RodsAreNeverTheBody) {
   // A pole 3 cm thick and 2.2 m tall 0.3 m beside a 1.8 m body: the largest piece by its
   // box, so the body would be a second body beside it; it is a rod and goes. A rod that
   // is the only piece stays (that is for the later stages to refuse).
-  Mesh m;
-  add_box(m, Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 1.8f));
+  Mesh m = body_box();
   add_box(m, Vec3(0.7f, 0, 0), Vec3(0.73f, 0.03f, 2.2f));
   const BodyPieces p = drop_specks(m);
   EXPECT_EQ(p.separate_bodies, 0u);
-  EXPECT_EQ(p.dropped_pieces, 1u);
   EXPECT_EQ(p.dropped_rods, 1u);
+  // The pole is all that went: one piece, its 8 corners.
+  EXPECT_TRUE(p.dropped_pieces == p.dropped_rods && p.dropped_vertices == p.dropped_rod_vertices);
   EXPECT_EQ(p.dropped_rod_vertices, 8u);
-  EXPECT_EQ(p.dropped_sheets, 0u);
   ASSERT_EQ(p.mesh.vertex_count(), 8u);
   for (uint32_t v = 0; v < 8; ++v) EXPECT_EQ(p.input_vertex[v], v);
   SpeckOptions no_rods;
