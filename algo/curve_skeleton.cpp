@@ -122,12 +122,14 @@ SkeletonNode node_of(const std::vector<const Polyline*>& main, float distance, u
   Vec3d sum = Vec3d::Zero();
   double length = 0;
   for (const Polyline* piece : main) {
+    float piece_len = 0;  // summed as piece_length sums it, so perimeter matches total_length
     for_each_segment(*piece, [&](const Vec3& a, const Vec3& b) {
-      const double l = (b - a).norm();
-      sum += 0.5 * l * (a + b).cast<double>();
+      const float l = (b - a).norm();
+      piece_len += l;
+      sum += 0.5 * static_cast<double>(l) * (a + b).cast<double>();
       length += l;
     });
-    node.perimeter += piece_length(*piece);
+    node.perimeter += piece_len;
   }
   // Pieces of one point each (length 0): their points' mean.
   if (!(length > 0)) {
